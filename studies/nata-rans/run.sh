@@ -13,7 +13,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
-lco="$root/build/bin/lco"
+lco="${LCO:-$root/build/bin/lco}"  # LCO=path runs another binary (e.g. a copy, while build/ is rebuilt)
 out="$here/out"
 mkdir -p "$out"
 jobs=1
