@@ -11,10 +11,12 @@ namespace {
 double MaxNorm(const Eigen::VectorXd& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
 
 // Newton's method with a halving line search on the max-norm of the residual, for any square
-// system given as residual(x, &r) and jacobian(x, &j) (both false when not computable).
+// system given as residual(x, &r) and jacobian(x, &j) (both false when not computable), with
+// chord steps on a kept factorisation while they contract (NewtonOptions::chord_contraction).
 template <class ResidualFn, class JacobianFn>
 NewtonSummary NewtonLoop(Eigen::VectorXd* x, const ResidualFn& residual,
-                         const JacobianFn& jacobian, const NewtonOptions& o) {
+                         const JacobianFn& jacobian, const NewtonOptions& o,
+                         Factorisation* chord) {
   NewtonSummary s;
   Eigen::VectorXd r;
   if (!residual(*x, &r) || !r.allFinite()) {
@@ -27,28 +29,50 @@ NewtonSummary NewtonLoop(Eigen::VectorXd* x, const ResidualFn& residual,
     s.status = NewtonStatus::kConverged;
     return s;
   }
+  Factorisation local;
+  Factorisation& f = chord != nullptr ? *chord : local;
+  const bool use_chord = o.chord_contraction > 0.0;
+  if (!use_chord || f.lu.rows() != x->size()) f.valid = false;
   Eigen::MatrixXd j;
+  Eigen::VectorXd dx, trial, rt;
   for (s.iterations = 0; s.iterations < o.max_iterations; ++s.iterations) {
-    if (!jacobian(*x, &j)) {
-      s.status = NewtonStatus::kDiverged;
-      return s;
+    const bool fresh = !f.valid || !use_chord;
+    if (fresh) {
+      if (!jacobian(*x, &j)) {
+        s.status = NewtonStatus::kDiverged;
+        return s;
+      }
+      f.lu.compute(j);
+      f.valid = true;
+      ++s.factorisations;
     }
-    const Eigen::VectorXd dx = Eigen::PartialPivLU<Eigen::MatrixXd>(j).solve(-r);
+    dx = f.lu.solve(-r);
     if (!dx.allFinite()) {
+      f.valid = false;
+      if (!fresh) continue;  // A stale factorisation: refactorise here.
       s.status = NewtonStatus::kSingular;
       return s;
     }
     double factor = 1.0;
-    Eigen::VectorXd trial, rt;
     bool ok = false;
-    for (int b = 0; b <= (o.line_search ? o.max_backtracks : 0); ++b) {
-      trial = *x + factor * dx;
-      if (residual(trial, &rt) && rt.allFinite() &&
-          (!o.line_search || MaxNorm(rt) < norm || b == o.max_backtracks)) {
-        ok = true;
-        break;
+    if (!fresh) {
+      // A chord step is taken whole or not at all.
+      trial = *x + dx;
+      ok = residual(trial, &rt) && rt.allFinite() && MaxNorm(rt) <= o.chord_contraction * norm;
+      if (!ok) {
+        f.valid = false;
+        continue;
       }
-      factor *= 0.5;
+    } else {
+      for (int b = 0; b <= (o.line_search ? o.max_backtracks : 0); ++b) {
+        trial = *x + factor * dx;
+        if (residual(trial, &rt) && rt.allFinite() &&
+            (!o.line_search || MaxNorm(rt) < norm || b == o.max_backtracks)) {
+          ok = true;
+          break;
+        }
+        factor *= 0.5;
+      }
     }
     if (!ok) {
       s.status = NewtonStatus::kDiverged;
@@ -58,9 +82,11 @@ NewtonSummary NewtonLoop(Eigen::VectorXd* x, const ResidualFn& residual,
     r = rt;
     norm = MaxNorm(r);
     s.residual_norm = norm;
+    // The step test (a Newton step at the rounding floor) only for Newton steps: a chord step
+    // is short because it is a contraction, not because the residual cannot fall further.
     const double step = MaxNorm(factor * dx) / (1.0 + MaxNorm(*x));
     if (norm < o.residual_tolerance ||
-        (step < o.step_tolerance && norm < 1e3 * o.residual_tolerance)) {
+        (fresh && step < o.step_tolerance && norm < 1e3 * o.residual_tolerance)) {
       s.iterations += 1;
       s.status = NewtonStatus::kConverged;
       return s;
@@ -99,10 +125,11 @@ struct Corrector {
   }
 
   NewtonSummary Solve(Eigen::VectorXd* z, const Eigen::VectorXd& zp, const Eigen::VectorXd& t,
-                      const NewtonOptions& o) const {
+                      const NewtonOptions& o, Factorisation* chord) const {
     return NewtonLoop(
         z, [&](const Eigen::VectorXd& x, Eigen::VectorXd* r) { return Residual(x, zp, t, r); },
-        [&](const Eigen::VectorXd& x, Eigen::MatrixXd* j) { return Jacobian(x, t, j); }, o);
+        [&](const Eigen::VectorXd& x, Eigen::MatrixXd* j) { return Jacobian(x, t, j); }, o,
+        chord);
   }
 };
 
@@ -138,6 +165,10 @@ std::string ToString(Termination t) {
 void NewtonOptions::Validate() const {
   if (max_iterations < 1) throw std::invalid_argument("newton.max_iterations must be >= 1");
   if (!(residual_tolerance > 0.0)) throw std::invalid_argument("newton.residual_tolerance must be > 0");
+  if (!(chord_contraction >= 0.0 && chord_contraction < 1.0)) {
+    throw std::invalid_argument(
+        fmt::format("newton.chord_contraction = {}: must be in [0, 1)", chord_contraction));
+  }
 }
 
 void Options::Validate() const {
@@ -153,16 +184,17 @@ void Options::Validate() const {
 }
 
 NewtonSummary SolveAtFixedParameter(const Problem& problem, double lambda, Eigen::VectorXd* x,
-                                    const NewtonOptions& o) {
+                                    const NewtonOptions& o, Factorisation* chord) {
   Eigen::VectorXd jl;
   return NewtonLoop(
       x, [&](const Eigen::VectorXd& y, Eigen::VectorXd* r) { return problem.Residual(y, lambda, r); },
       [&](const Eigen::VectorXd& y, Eigen::MatrixXd* j) { return problem.Jacobian(y, lambda, j, &jl); },
-      o);
+      o, chord);
 }
 
 bool Tangent(const Problem& problem, const Eigen::VectorXd& x, double lambda,
-             const Eigen::VectorXd& orientation, Eigen::VectorXd* tangent) {
+             const Eigen::VectorXd& orientation, Eigen::VectorXd* tangent,
+             Factorisation* factorisation) {
   const int m = problem.size();
   Eigen::MatrixXd jx;
   Eigen::VectorXd jl;
@@ -175,7 +207,11 @@ bool Tangent(const Problem& problem, const Eigen::VectorXd& x, double lambda,
   a.row(m) = orientation.cwiseProduct(w).transpose();
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(m + 1);
   rhs[m] = 1.0;
-  Eigen::VectorXd t = a.partialPivLu().solve(rhs);
+  Factorisation local;
+  Factorisation& f = factorisation != nullptr ? *factorisation : local;
+  f.lu.compute(a);
+  f.valid = true;
+  Eigen::VectorXd t = f.lu.solve(rhs);
   if (!t.allFinite() || t.norm() == 0.0) {
     // Orientation orthogonal to the null space (should not happen): fall back on the SVD.
     Eigen::MatrixXd j(m, m + 1);
@@ -197,6 +233,9 @@ Summary Continue(const Problem& problem, const Eigen::VectorXd& x0, double lambd
   const Eigen::VectorXd w = AllWeights(problem);
   Summary summary;
   Corrector corrector{problem, w};
+  // The bordered matrix of the latest tangent: the chord matrix of the next corrector (its last
+  // row is the orientation, the tangent of the point before: close to the corrector's).
+  Factorisation chord;
 
   // The start point, converged at fixed lambda.
   Point start;
@@ -214,7 +253,7 @@ Summary Continue(const Problem& problem, const Eigen::VectorXd& x0, double lambd
     start.newton_iterations = ns.iterations;
     Eigen::VectorXd orientation = Eigen::VectorXd::Zero(m + 1);
     orientation[m] = o.direction >= 0 ? 1.0 : -1.0;
-    if (!Tangent(problem, start.x, lambda0, orientation, &start.tangent)) {
+    if (!Tangent(problem, start.x, lambda0, orientation, &start.tangent, &chord)) {
       summary.termination = Termination::kStartFailed;
       summary.message = "no tangent at the start point";
       return summary;
@@ -237,7 +276,7 @@ Summary Continue(const Problem& problem, const Eigen::VectorXd& x0, double lambd
     z0 << last.x, last.lambda;
     Eigen::VectorXd zp = z0 + h * last.tangent;
     Eigen::VectorXd z = zp;
-    const NewtonSummary ns = corrector.Solve(&z, zp, last.tangent, o.newton);
+    const NewtonSummary ns = corrector.Solve(&z, zp, last.tangent, o.newton, &chord);
     summary.newton_iterations += ns.iterations;
     bool accepted = ns.converged();
     Point next;
@@ -246,7 +285,7 @@ Summary Continue(const Problem& problem, const Eigen::VectorXd& x0, double lambd
       next.lambda = z[m];
       next.newton_iterations = ns.iterations;
       next.step = h;
-      accepted = Tangent(problem, next.x, next.lambda, last.tangent, &next.tangent);
+      accepted = Tangent(problem, next.x, next.lambda, last.tangent, &next.tangent, &chord);
       // Reject steps that turn the branch sharply (a jump to another branch).
       if (accepted && next.tangent.cwiseProduct(w).dot(last.tangent) < 0.5 && h > 4.0 * o.min_step) {
         accepted = false;
@@ -292,13 +331,13 @@ Summary Continue(const Problem& problem, const Eigen::VectorXd& x0, double lambd
       for (int it = 0; it < 40; ++it) {
         const double s = s_hi - f_hi * (s_hi - s_lo) / (f_hi - f_lo);
         Eigen::VectorXd zpf = z0 + s * last.tangent, zf = zpf;
-        const NewtonSummary nf = corrector.Solve(&zf, zpf, last.tangent, o.newton);
+        const NewtonSummary nf = corrector.Solve(&zf, zpf, last.tangent, o.newton, &chord);
         Point p;
         if (!nf.converged()) break;
         p.x = zf.head(m);
         p.lambda = zf[m];
         p.step = s;
-        if (!Tangent(problem, p.x, p.lambda, last.tangent, &p.tangent)) break;
+        if (!Tangent(problem, p.x, p.lambda, last.tangent, &p.tangent, &chord)) break;
         best = p;
         const double f = p.tangent[m];
         if (std::abs(f) < o.fold_tolerance) {
@@ -335,8 +374,11 @@ Summary Continue(const Problem& problem, const Eigen::VectorXd& x0, double lambd
       summary.message = fmt::format("stopped by the caller at lambda = {:.6g}", added.lambda);
       return summary;
     }
-    if (ns.iterations <= o.easy_iterations) h = std::min(o.max_step, h * o.growth);
-    else if (ns.iterations > 2 * o.easy_iterations) h = std::max(o.min_step, 0.7 * h);
+    // The corrector's cost in Newton steps: a chord step (a residual, no Jacobian, no
+    // factorisation) counts a quarter.
+    const double work = ns.factorisations + 0.25 * (ns.iterations - ns.factorisations);
+    if (work <= o.easy_iterations) h = std::min(o.max_step, h * o.growth);
+    else if (work > 2 * o.easy_iterations) h = std::max(o.min_step, 0.7 * h);
   }
   summary.termination = Termination::kMaxPoints;
   summary.message = fmt::format("{} points reached", o.max_points);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <mutex>
 #include <stdexcept>
 
@@ -34,7 +35,37 @@ void Options::Validate(int num_states) const {
   }
 }
 
-// FFTW plans and buffers for the synthesis (c2r) and projection (r2c) of one state.
+// FFTW plans for one length, shared by every HarmonicBalance of that length (planning costs
+// more than a transform: branches build many objects for their aliasing and discretisation
+// checks). Plans are executed on each object's own buffers by FFTW's new-array interface, which
+// needs buffers with the alignment of the planning ones: all come from fftw_alloc. Kept for
+// the life of the process.
+struct SharedPlans {
+  fftw_plan forward, backward;
+};
+
+const SharedPlans& PlansFor(int n) {
+  static std::mutex mutex;
+  static std::map<int, SharedPlans> plans;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto it = plans.find(n);
+  if (it == plans.end()) {
+    double* real = fftw_alloc_real(n);
+    fftw_complex* spectrum = fftw_alloc_complex(n / 2 + 1);
+    SharedPlans p;
+    {
+      std::lock_guard<std::mutex> planner(FftwPlannerMutex());
+      p.forward = fftw_plan_dft_r2c_1d(n, real, spectrum, FFTW_ESTIMATE);
+      p.backward = fftw_plan_dft_c2r_1d(n, spectrum, real, FFTW_ESTIMATE);
+    }
+    fftw_free(real);
+    fftw_free(spectrum);
+    it = plans.emplace(n, p).first;
+  }
+  return it->second;
+}
+
+// Buffers for the synthesis (c2r) and projection (r2c) of one state, with the shared plans.
 struct HarmonicBalance::Fft {
   int n;
   double* real;
@@ -43,16 +74,11 @@ struct HarmonicBalance::Fft {
   explicit Fft(int samples) : n(samples) {
     real = fftw_alloc_real(n);
     spectrum = fftw_alloc_complex(n / 2 + 1);
-    std::lock_guard<std::mutex> lock(FftwPlannerMutex());
-    forward = fftw_plan_dft_r2c_1d(n, real, spectrum, FFTW_ESTIMATE);
-    backward = fftw_plan_dft_c2r_1d(n, spectrum, real, FFTW_ESTIMATE);
+    const SharedPlans& p = PlansFor(n);
+    forward = p.forward;
+    backward = p.backward;
   }
   ~Fft() {
-    {
-      std::lock_guard<std::mutex> lock(FftwPlannerMutex());
-      fftw_destroy_plan(forward);
-      fftw_destroy_plan(backward);
-    }
     fftw_free(real);
     fftw_free(spectrum);
   }
@@ -66,6 +92,14 @@ HarmonicBalance::HarmonicBalance(const ParametricSystem& system, const Options& 
   k_ = 2 * h_ + 1;
   samples_ = options_.time_samples > 0 ? options_.time_samples
                                        : AutoTimeSamples(h_, options_.nonlinearity_degree);
+  fft_ = std::make_unique<Fft>(samples_);
+  work_ = std::make_unique<Work>();
+}
+
+HarmonicBalance::~HarmonicBalance() = default;
+
+void HarmonicBalance::MakeSampleMatrices() const {
+  if (synthesis_.rows() == samples_) return;
   synthesis_.resize(samples_, k_);
   projection_.resize(k_, samples_);
   for (int m = 0; m < samples_; ++m) {
@@ -79,10 +113,17 @@ HarmonicBalance::HarmonicBalance(const ParametricSystem& system, const Options& 
       projection_(2 * k, m) = 2.0 * std::sin(k * tau) / samples_;
     }
   }
-  fft_ = std::make_unique<Fft>(samples_);
 }
 
-HarmonicBalance::~HarmonicBalance() = default;
+const Eigen::MatrixXd& HarmonicBalance::synthesis() const {
+  MakeSampleMatrices();
+  return synthesis_;
+}
+
+const Eigen::MatrixXd& HarmonicBalance::projection() const {
+  MakeSampleMatrices();
+  return projection_;
+}
 
 bool HarmonicBalance::SampleStates(const Eigen::VectorXd& x, Eigen::MatrixXd* y) const {
   y->resize(n_, samples_);
@@ -124,14 +165,13 @@ Eigen::MatrixXd HarmonicBalance::Derivative() const {
 }
 
 bool HarmonicBalance::Residual(const Eigen::VectorXd& x, double lambda, Eigen::VectorXd* r) const {
-  Eigen::MatrixXd y;
+  Eigen::MatrixXd& y = work_->y;
   if (!SampleStates(x, &y)) return false;
-  Eigen::MatrixXd f(n_, samples_);
+  Eigen::MatrixXd& f = work_->f;
+  f.resize(n_, samples_);
+  // Column-major: sample m's states and rates are contiguous.
   for (int m = 0; m < samples_; ++m) {
-    Eigen::VectorXd ym = y.col(m);
-    Eigen::VectorXd fm(n_);
-    if (system_.Rhs(ym.data(), lambda, fm.data()) != EvalStatus::kOk) return false;
-    f.col(m) = fm;
+    if (system_.Rhs(y.col(m).data(), lambda, f.col(m).data()) != EvalStatus::kOk) return false;
   }
   r->resize(size());
   Project(f, r->data());
@@ -152,18 +192,29 @@ bool HarmonicBalance::Residual(const Eigen::VectorXd& x, double lambda, Eigen::V
 bool HarmonicBalance::CoefficientJacobian(const Eigen::VectorXd& x, double lambda,
                                           Eigen::MatrixXd* dfdy_hat,
                                           Eigen::VectorXd* dfdl_hat) const {
-  Eigen::MatrixXd y;
+  // The Jacobian at the same point as the last call (a branch point's tangent, then its Hill
+  // stability): the cached copy.
+  Work& w = *work_;
+  for (const CachedJacobian& c : w.cache) {
+    if (lambda == c.lambda && x.size() == c.x.size() && x == c.x) {
+      *dfdy_hat = c.a;
+      if (dfdl_hat != nullptr) *dfdl_hat = c.al;
+      return true;
+    }
+  }
+  Eigen::MatrixXd& y = w.y;
   if (!SampleStates(x, &y)) return false;
-  // Jacobian entries along the orbit: jac[i][j] is the row of df_i/dy_j over the samples.
-  std::vector<Eigen::RowVectorXd> entries(n_ * n_, Eigen::RowVectorXd(samples_));
-  Eigen::MatrixXd dfdl(n_, samples_);
-  Eigen::MatrixXd jm;
-  Eigen::VectorXd lm;
+  // Jacobian entries along the orbit: row i * n + j holds df_i/dy_j over the samples.
+  Eigen::MatrixXd& entries = w.entries;
+  entries.resize(n_ * n_, samples_);
+  Eigen::MatrixXd& dfdl = w.f;
+  dfdl.resize(n_, samples_);
+  Eigen::MatrixXd& jm = w.jm;
+  Eigen::VectorXd& lm = w.lm;
   for (int m = 0; m < samples_; ++m) {
-    Eigen::VectorXd ym = y.col(m);
-    if (system_.Jacobian(ym.data(), lambda, &jm, &lm) != EvalStatus::kOk) return false;
+    if (system_.Jacobian(y.col(m).data(), lambda, &jm, &lm) != EvalStatus::kOk) return false;
     for (int i = 0; i < n_; ++i) {
-      for (int j = 0; j < n_; ++j) entries[i * n_ + j][m] = jm(i, j);
+      for (int j = 0; j < n_; ++j) entries(i * n_ + j, m) = jm(i, j);
     }
     dfdl.col(m) = lm;
   }
@@ -177,7 +228,7 @@ bool HarmonicBalance::CoefficientJacobian(const Eigen::VectorXd& x, double lambd
   auto G = [&](int l) { return g[l + 2 * h_]; };
   for (int i = 0; i < n_; ++i) {
     for (int j = 0; j < n_; ++j) {
-      const Eigen::RowVectorXd& e = entries[i * n_ + j];
+      const auto e = entries.row(i * n_ + j);
       if (e.cwiseAbs().maxCoeff() == 0.0) continue;
       for (int m = 0; m < samples_; ++m) fft_->real[m] = e[m];
       fftw_execute_dft_r2c(fft_->forward, fft_->real, fft_->spectrum);
@@ -217,13 +268,21 @@ bool HarmonicBalance::CoefficientJacobian(const Eigen::VectorXd& x, double lambd
       }
     }
   }
-  if (dfdl_hat != nullptr) {
-    dfdl_hat->resize(n_ * k_);
-    for (int i = 0; i < n_; ++i) {
-      dfdl_hat->segment(i * k_, k_) = projection_ * dfdl.row(i).transpose();
-    }
+  if (!dfdy_hat->allFinite()) return false;
+  // Into the cache (the oldest entry replaced), dF/dlambda with it even when not asked for.
+  if (static_cast<int>(w.cache.size()) < kCachedJacobians) {
+    w.cache.emplace_back();
+    w.next_slot = static_cast<int>(w.cache.size()) - 1;
   }
-  return dfdy_hat->allFinite();
+  CachedJacobian& c = w.cache[w.next_slot];
+  w.next_slot = (w.next_slot + 1) % kCachedJacobians;
+  c.al.resize(n_ * k_);
+  Project(dfdl, c.al.data());
+  if (dfdl_hat != nullptr) *dfdl_hat = c.al;
+  c.a = *dfdy_hat;
+  c.x = x;
+  c.lambda = lambda;
+  return true;
 }
 
 bool HarmonicBalance::Jacobian(const Eigen::VectorXd& x, double lambda, Eigen::MatrixXd* jx,
@@ -267,8 +326,10 @@ double HarmonicBalance::HarmonicAmplitude(const Eigen::VectorXd& x, int state, i
 }
 
 double HarmonicBalance::HalfPeakToPeak(const Eigen::VectorXd& x, int state) const {
-  const int points = std::max(1024, 64 * h_);
-  // The state at `points` equispaced tau by one inverse FFT (the plan made on first use).
+  // The state at `points` equispaced tau by one inverse FFT (the plan made on first use), 16
+  // per period of the highest harmonic.
+  int points = 64;
+  while (points < 16 * h_) points *= 2;
   if (!fine_fft_) fine_fft_ = std::make_unique<Fft>(points);
   const int bins = points / 2 + 1;
   for (int b = 0; b < bins; ++b) fine_fft_->spectrum[b][0] = fine_fft_->spectrum[b][1] = 0.0;
@@ -278,30 +339,51 @@ double HarmonicBalance::HalfPeakToPeak(const Eigen::VectorXd& x, int state) cons
     fine_fft_->spectrum[k][1] = -0.5 * x[Index(state, 2 * k)];
   }
   fftw_execute_dft_c2r(fine_fft_->backward, fine_fft_->spectrum, fine_fft_->real);
-  const Eigen::Map<const Eigen::VectorXd> v(fine_fft_->real, points);
-  // Refine the extremes by Newton on dy/dtau = 0 (the sampled extreme is off by ~1e-5 A).
-  auto refine = [&](double tau) {
-    for (int it = 0; it < 8; ++it) {
-      double d1 = 0.0, d2 = 0.0;
-      for (int k = 1; k <= h_; ++k) {
-        const double a = x[Index(state, 2 * k - 1)], b = x[Index(state, 2 * k)];
-        d1 += k * (-a * std::sin(k * tau) + b * std::cos(k * tau));
-        d2 += -k * k * (a * std::cos(k * tau) + b * std::sin(k * tau));
-      }
-      if (d2 == 0.0) break;
-      tau -= d1 / d2;
+  const double* v = fine_fft_->real;
+  // Between samples a trig polynomial departs from its sampled extreme by at most
+  // (dtau / 2)^2 / 2 max |y''| <= dtau^2 / 8 sum k^2 |c_k|: every sampled local extreme within
+  // that of the sampled maximum (minimum) may hide the true one and is refined by Newton on
+  // dy/dtau = 0, with e^{i k tau} by recurrence (one sincos per Newton step).
+  double curvature = 0.0;
+  for (int k = 1; k <= h_; ++k) curvature += k * k * HarmonicAmplitude(x, state, k);
+  const double dtau = 2.0 * M_PI / points;
+  const double margin = dtau * dtau / 8.0 * curvature * (1.0 + 1e-12) + 1e-300;
+  auto value_at = [&](double tau, double* d1, double* d2) {
+    const std::complex<double> step = std::polar(1.0, tau);
+    std::complex<double> e = step;
+    double s = x[Index(state, 0)], a1 = 0.0, a2 = 0.0;
+    for (int k = 1; k <= h_; ++k, e *= step) {
+      const double a = x[Index(state, 2 * k - 1)], b = x[Index(state, 2 * k)];
+      // a cos k tau + b sin k tau, and its derivatives in tau.
+      s += a * e.real() + b * e.imag();
+      a1 += k * (-a * e.imag() + b * e.real());
+      a2 += -k * k * (a * e.real() + b * e.imag());
     }
-    double s = x[Index(state, 0)];
-    for (int k = 1; k <= h_; ++k) {
-      s += x[Index(state, 2 * k - 1)] * std::cos(k * tau) +
-           x[Index(state, 2 * k)] * std::sin(k * tau);
+    *d1 = a1;
+    *d2 = a2;
+    return s;
+  };
+  auto refine = [&](double tau) {
+    double d1 = 0.0, d2 = 0.0, s = value_at(tau, &d1, &d2);
+    for (int it = 0; it < 8 && d2 != 0.0; ++it) {
+      const double step = d1 / d2;
+      if (!(std::abs(step) <= dtau)) break;  // Stay in the sample's own interval.
+      tau -= step;
+      s = value_at(tau, &d1, &d2);
+      if (std::abs(step) < 1e-14) break;
     }
     return s;
   };
-  Eigen::Index imax, imin;
-  const double vmax = v.maxCoeff(&imax), vmin = v.minCoeff(&imin);
-  const double rmax = refine(2.0 * M_PI * imax / points), rmin = refine(2.0 * M_PI * imin / points);
-  return 0.5 * (std::max(vmax, rmax) - std::min(vmin, rmin));
+  const double vmax = *std::max_element(v, v + points), vmin = *std::min_element(v, v + points);
+  double top = vmax, bottom = vmin;
+  for (int i = 0; i < points; ++i) {
+    const double prev = v[(i + points - 1) % points], next = v[(i + 1) % points];
+    if (v[i] >= prev && v[i] >= next && v[i] >= vmax - margin)
+      top = std::max(top, refine(dtau * i));
+    if (v[i] <= prev && v[i] <= next && v[i] <= vmin + margin)
+      bottom = std::min(bottom, refine(dtau * i));
+  }
+  return 0.5 * (top - bottom);
 }
 
 double HarmonicBalance::TruncationEstimate(const Eigen::VectorXd& x) const {

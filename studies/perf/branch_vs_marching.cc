@@ -92,6 +92,7 @@ int main(int argc, char** argv) {
   bool marching = true;
   double seed_seconds = 4.0;  // Length of the seed march, s (the last period seeds Newton).
   double max_step = 1.2;      // Largest arclength step of the branch.
+  int time_samples = 0;       // N of harmonic balance; 0 = the library's adaptive choice.
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--aero") && i + 1 < argc)
       aero = argv[++i];
@@ -103,6 +104,8 @@ int main(int argc, char** argv) {
       seed_seconds = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--max-step") && i + 1 < argc)
       max_step = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--time-samples") && i + 1 < argc)
+      time_samples = std::atoi(argv[++i]);
     else
       case_path = argv[i];
   }
@@ -132,6 +135,7 @@ int main(int argc, char** argv) {
   bo.continuation.initial_step = 0.2;
   bo.continuation.max_step = max_step;
   bo.continuation.min_step = 1e-6;
+  bo.time_samples = time_samples;
   const double t_seed = Since(t_cont);
   const hb::CycleBranch branch = hb::FollowCycles(family, seed, u_hi, bo);
   const double t_branch = Since(t_cont) - t_seed;
@@ -152,12 +156,14 @@ int main(int argc, char** argv) {
     if (p.amplitude[1] >= fold_amplitude) outer.push_back(&p);
   }
   std::sort(outer.begin(), outer.end(), [](auto a, auto b) { return a->lambda < b->lambda; });
-  // Natural-parameter continuation down the grid from the top: the secant through the last two
-  // grid solutions predicts the next (the branch interpolated there for the first two, and as
-  // the fallback if Newton fails from the secant). Stability is the branch's on either side.
+  // Natural-parameter continuation down the grid from the top: the predictor extrapolates the
+  // last grid solutions (the branch interpolated there for the first, and as the fallback if
+  // Newton fails), and one factorised Jacobian serves as long as its chord steps contract.
+  // Stability is the branch's on either side.
   std::vector<Result> cont(points);
-  int newton_failures = 0, grid_iterations = 0;
-  Eigen::VectorXd x1, x2;  // The solutions at the two grid velocities above.
+  int newton_failures = 0, grid_iterations = 0, grid_factorisations = 0;
+  Eigen::VectorXd x1, x2, x3;  // The solutions at the three grid velocities above.
+  continuation::Factorisation chord;  // The Jacobian, reused down the grid while it contracts.
   for (int i = points - 1; i >= 0; --i) {
     const double u = velocity[i];
     if (u < fold || outer.empty()) break;
@@ -169,19 +175,27 @@ int main(int argc, char** argv) {
                          ? std::clamp((u - a->lambda) / (b->lambda - a->lambda), 0.0, 1.0)
                          : 0.0;
     const Eigen::VectorXd from_branch = (1 - w) * a->x + w * b->x;
-    Eigen::VectorXd x = x2.size() > 0 ? Eigen::VectorXd(2.0 * x1 - x2) : from_branch;
-    auto ns = continuation::SolveAtFixedParameter(hbs, u, &x);
+    // Extrapolated through the last three grid solutions (equal spacing), else two.
+    Eigen::VectorXd x = x3.size() > 0   ? Eigen::VectorXd(3.0 * x1 - 3.0 * x2 + x3)
+                        : x2.size() > 0 ? Eigen::VectorXd(2.0 * x1 - x2)
+                                        : from_branch;
+    auto ns = continuation::SolveAtFixedParameter(hbs, u, &x, bo.continuation.newton, &chord);
+    grid_iterations += ns.iterations;
+    grid_factorisations += ns.factorisations;
     if (!ns.converged() && x2.size() > 0) {
       x = from_branch;
-      ns = continuation::SolveAtFixedParameter(hbs, u, &x);
+      ns = continuation::SolveAtFixedParameter(hbs, u, &x, bo.continuation.newton, &chord);
+      grid_iterations += ns.iterations;
+      grid_factorisations += ns.factorisations;
     }
-    grid_iterations += ns.iterations;
     if (!ns.converged()) {
       ++newton_failures;
       x1.resize(0);
       x2.resize(0);
+      x3.resize(0);
       continue;
     }
+    x3 = x2;
     x2 = x1;
     x1 = x;
     cont[i] = {true,
@@ -226,10 +240,10 @@ int main(int argc, char** argv) {
   std::cout << fmt::format(
       "continuation: {:.3f} s (seed march {:.3f} s, branch {:.3f} s with {} points, "
       "H = {}, N = {}, {} Newton iterations; fold at {:.4f} m/s; "
-      "grid {:.3f} s with {} Newton iterations, {} failures)\n",
+      "grid {:.3f} s with {} Newton iterations ({} Jacobians), {} failures)\n",
       t_continuation, t_seed, t_branch, branch.points.size(), branch.harmonics, branch.time_samples,
       branch.newton_iterations, fold, t_continuation - t_seed - t_branch, grid_iterations,
-      newton_failures);
+      grid_factorisations, newton_failures);
   int stable = 0, found = 0;
   for (const auto& r : cont) {
     found += r.lco;

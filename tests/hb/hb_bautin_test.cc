@@ -106,6 +106,10 @@ TEST(HbBautin, SubcriticalHopfAndTheFoldOfCycles) {
   // exact values, so the corrector runs to 1e-12 (rounding of the residual is ~1e-16).
   const double tol = 1e-12;
   bo.continuation.newton.residual_tolerance = tol;
+  // Plain Newton: the aliasing check below re-evaluates the residual at 2N relative to the
+  // cycle's size, and isolates the AFT's exactness only if the solutions' own residual is far
+  // below tol, as Newton's quadratic last step leaves it (chord steps stop just below tol).
+  bo.continuation.newton.chord_contraction = 0.0;
 
   // Equilibria: 0 throughout, stable for lambda < 0; one Hopf point at lambda = 0, omega = 1.
   const hb::EquilibriumBranch eq = hb::FollowEquilibria(system, Eigen::Vector2d::Zero(), bo);

@@ -42,19 +42,36 @@ struct NewtonOptions {
   double step_tolerance = 1e-11;  // Max-norm of the last step, relative to 1 + |x|.
   bool line_search = true;        // Backtrack (halving) while the residual norm grows.
   int max_backtracks = 12;
+  // Chord steps: a factorised Jacobian (from an earlier iteration, or handed over from a
+  // neighbouring solution) is reused while each step shrinks the residual max-norm by at least
+  // this factor; a step that does not is discarded and the Jacobian refactorised at the current
+  // iterate (a plain Newton step, with the line search). 0 = plain Newton throughout. The
+  // converged solution meets the same residual_tolerance either way.
+  double chord_contraction = 0.0;
   void Validate() const;
+};
+
+// A factorised Jacobian handed from one Newton solve to the next (chord steps), e.g. along a
+// grid of parameter values or from a branch point's tangent to the next corrector.
+struct Factorisation {
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  bool valid = false;
 };
 
 struct NewtonSummary {
   NewtonStatus status = NewtonStatus::kNoConvergence;
-  int iterations = 0;
+  int iterations = 0;          // Steps taken (Newton and chord).
+  int factorisations = 0;      // Jacobians evaluated and factorised.
   double residual_norm = 0.0;  // Max-norm at exit.
   bool converged() const { return status == NewtonStatus::kConverged; }
 };
 
-// Solves R(x, lambda) = 0 for x at fixed lambda, from the guess in *x.
+// Solves R(x, lambda) = 0 for x at fixed lambda, from the guess in *x. With `chord` (in: a
+// factorisation to start from, if valid and of the right size; out: the last one used), the
+// Jacobian is reused across calls.
 NewtonSummary SolveAtFixedParameter(const Problem& problem, double lambda, Eigen::VectorXd* x,
-                                    const NewtonOptions& options = {});
+                                    const NewtonOptions& options = {},
+                                    Factorisation* chord = nullptr);
 
 struct Point {
   Eigen::VectorXd x;
@@ -83,7 +100,7 @@ struct Options {
   double min_step = 1e-6;      // Below this the branch is declared lost.
   double max_step = 1.0;
   double growth = 1.5;         // Step factor after an easy corrector.
-  int easy_iterations = 3;     // Corrector iterations counted as easy.
+  int easy_iterations = 3;     // Corrector Newton steps counted as easy (a chord step: 1/4).
   int max_points = 500;
   double lambda_min = -1e300;  // The branch ends when lambda leaves [lambda_min, lambda_max].
   double lambda_max = 1e300;
@@ -115,7 +132,10 @@ Summary Continue(const Problem& problem, const Eigen::VectorXd& x0, double lambd
 
 // Unit tangent (weighted) at (x, lambda), oriented to have a positive dot product with
 // `orientation` (size m+1). False if the Jacobian is not computable.
+// With `factorisation`, the LU of the bordered matrix [J; orientation^T W] is kept there (the
+// next corrector's chord matrix).
 bool Tangent(const Problem& problem, const Eigen::VectorXd& x, double lambda,
-             const Eigen::VectorXd& orientation, Eigen::VectorXd* tangent);
+             const Eigen::VectorXd& orientation, Eigen::VectorXd* tangent,
+             Factorisation* factorisation = nullptr);
 
 }  // namespace lcokit::continuation

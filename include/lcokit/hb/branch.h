@@ -33,7 +33,13 @@ struct BranchOptions {
   double stability_tolerance = 1e-6;   // |multiplier| above 1 + this is unstable.
   double min_amplitude = 1e-5;         // Branch ends when the phase state's amplitude falls below.
   double max_amplitude = 1e300;        // ... or exceeds this (the model's valid region).
-  continuation::Options continuation;  // Steps, points, Newton settings.
+  // Steps, points, Newton settings. Chord steps on (a harmonic-balance Jacobian costs about
+  // four residuals; along a branch the tangent's factorisation serves the next corrector).
+  continuation::Options continuation = [] {
+    continuation::Options o;
+    o.newton.chord_contraction = 0.25;
+    return o;
+  }();
   std::function<void(double lambda)> progress;  // Called at each accepted point.
 };
 

@@ -103,8 +103,9 @@ class HarmonicBalance final : public continuation::Problem {
                       const Floquet* guess = nullptr) const;
 
   // The sample matrices (for tests): B (N x K) and P (K x N), K = 2H + 1.
-  const Eigen::MatrixXd& synthesis() const { return synthesis_; }
-  const Eigen::MatrixXd& projection() const { return projection_; }
+  // (Made on first use: the transforms themselves go by FFTW.)
+  const Eigen::MatrixXd& synthesis() const;
+  const Eigen::MatrixXd& projection() const;
 
  private:
   bool SampleStates(const Eigen::VectorXd& x, Eigen::MatrixXd* y) const;
@@ -116,10 +117,29 @@ class HarmonicBalance final : public continuation::Problem {
   const ParametricSystem& system_;
   Options options_;
   int n_, h_, k_, samples_;
-  Eigen::MatrixXd synthesis_, projection_;
+  void MakeSampleMatrices() const;
+  mutable Eigen::MatrixXd synthesis_, projection_;
   struct Fft;
   std::unique_ptr<Fft> fft_;
-  mutable std::unique_ptr<Fft> fine_fft_;  // max(1024, 64 H) points, for HalfPeakToPeak.
+  // Work arrays of the const evaluations (no allocation per call), and the coefficient
+  // Jacobians of the last kCachedJacobians points they were asked for: a branch point's
+  // tangent and, once the branch is followed, its Hill stability need the same one. As the FFT
+  // buffers, they make an object unsafe to share between threads.
+  static constexpr int kCachedJacobians = 64;
+  struct CachedJacobian {
+    Eigen::VectorXd x;
+    double lambda = 0.0;
+    Eigen::MatrixXd a;
+    Eigen::VectorXd al;
+  };
+  struct Work {
+    Eigen::MatrixXd y, f, entries, jm;
+    Eigen::VectorXd lm;
+    std::vector<CachedJacobian> cache;
+    int next_slot = 0;
+  };
+  std::unique_ptr<Work> work_;
+  mutable std::unique_ptr<Fft> fine_fft_;  // 16 points per period of harmonic H (>= 64).
 };
 
 // The smallest power of two >= max(32, (degree + 1) H + 1).
