@@ -360,5 +360,46 @@ TEST(Newton, LineSearchRescuesAnOvershootingStart) {
   }
 }
 
+
+// Chord steps on x^2 = 2 + lambda down a grid of lambda: a factorisation handed from one
+// solve to the next serves while its steps contract by chord_contraction, so most solves need
+// no new Jacobian; each still meets the residual tolerance. A handed-over factorisation from a
+// far-away point (slope 2 x at x = 10, five times the true one) does not contract and is
+// replaced by a Newton step: the solve converges all the same. A contraction of 1 (no
+// progress guaranteed) is rejected.
+TEST(Newton, ChordStepsReuseAFactorisationAndRefreshWhenStale) {
+  const SquareRoot problem;
+  NewtonOptions o;
+  o.chord_contraction = 0.25;
+  Factorisation chord;
+  Eigen::VectorXd x = Eigen::VectorXd::Constant(1, 1.4);
+  int factorisations = 0, solves = 0;
+  for (double lambda = 0.0; lambda <= 1.0 + 1e-12; lambda += 0.05, ++solves) {
+    const NewtonSummary s = SolveAtFixedParameter(problem, lambda, &x, o, &chord);
+    ASSERT_TRUE(s.converged()) << "lambda " << lambda;
+    EXPECT_LE(s.residual_norm, o.residual_tolerance);
+    EXPECT_NEAR(x[0], std::sqrt(2.0 + lambda), 1e-9);
+    EXPECT_LE(s.factorisations, s.iterations);
+    factorisations += s.factorisations;
+  }
+  // The first solve factorises; a slope off by dlambda / (4 x^2) ~ 1 % per grid step keeps
+  // contracting by far more than 4 for many steps.
+  EXPECT_GE(factorisations, 1);
+  EXPECT_LE(factorisations, solves / 4) << factorisations << " of " << solves;
+
+  Eigen::MatrixXd far(1, 1);
+  far(0, 0) = 20.0;
+  chord.lu.compute(far);
+  chord.valid = true;
+  x.setConstant(1.5);
+  const NewtonSummary stale = SolveAtFixedParameter(problem, 0.0, &x, o, &chord);
+  ASSERT_TRUE(stale.converged());
+  EXPECT_NEAR(x[0], std::sqrt(2.0), 1e-9);
+  EXPECT_GE(stale.factorisations, 1);  // The stale one was replaced.
+
+  o.chord_contraction = 1.0;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace lcokit::continuation
