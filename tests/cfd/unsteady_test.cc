@@ -84,5 +84,62 @@ TEST(SectionFlow, ASteadyFlowAtRestStaysSteadyAndAMovingSectionLoadsFollowTheMot
   EXPECT_LT(cl, cl0 + 1.3 * 2.0 * kPi * 0.02);
 }
 
+// Inner convergence of a forced pitch on a coarse grid with the seed grid's 200 airfoil cells
+// (its trailing-edge clustering; with 88 airfoil cells k-eps converges, 8.7 inner iterations):
+// NACA 0015 at the NATA Reynolds number from a started (not converged) steady flow, 1 deg at
+// k = 0.1, 100 steps per cycle (dt = 0.314 c/U), the CLI's cfd.max_inner = 30 and inner drop 1e-1.
+// Returns the steps that stopped at the cap. Measured 2026-12-13: SA 0 of 20, mean 10.9 inner
+// iterations (5.5 s); k-eps 14 of 20, mean 27.2 (20 s).
+int StepsAtTheInnerCap(TurbulenceModel model, double* mean_inner) {
+  const StructuredGrid grid = testing::TestCGrid("0015", 220, 22, 200, 1e-4);
+  SolverOptions o;
+  o.model = model;
+  o.point_vortex = false;
+  o.max_iterations = 300;  // A started flow is enough: the steps are what is measured.
+  FlowConditions fc;
+  fc.reynolds = 2.554e5;
+  fc.moment_reference = {0.3, 0.0};
+  const Eigen::Vector2d pivot(0.3, 0.0);
+  SectionFlow flow(grid, pivot, fc, o);
+  flow.Initialise(SectionMotion{});
+  DualTimeOptions d;
+  const double omega = 0.2;  // k = omega c / (2 U) = 0.1.
+  d.dt = 2.0 * kPi / omega / 100.0;
+  d.max_inner = 30;
+  flow.Start(d);
+  int at_cap = 0, total = 0;
+  const int steps = 20;
+  for (int n = 1; n <= steps; ++n) {
+    const double t = n * d.dt, a = 0.0175;
+    SectionMotion m;
+    m.alpha = a * std::sin(omega * t);
+    m.alpha_dot = a * omega * std::cos(omega * t);
+    const PhysicalStepRecord r = flow.Advance(m);
+    EXPECT_FALSE(r.diverged) << r.message;
+    total += r.inner_iterations;
+    if (!r.inner_converged) ++at_cap;
+  }
+  *mean_inner = static_cast<double>(total) / steps;
+  return at_cap;
+}
+
+TEST(DualTime, SaInnerIterationsConvergeInAForcedPitch) {
+  double mean = 0.0;
+  const int at_cap = StepsAtTheInnerCap(TurbulenceModel::kSpalartAllmaras, &mean);
+  std::printf("SA: %d of 20 steps at the cap, mean %.1f inner iterations\n", at_cap, mean);
+  EXPECT_LE(at_cap, 1);
+}
+
+// Disabled: fails, the unsteady k-eps problem is not fixed (studies/cfd-validation/
+// ke-unsteady.md: the inner iterations stall at the upper trailing edge). Run it with
+// --gtest_also_run_disabled_tests; enable it with the fix.
+TEST(DualTime, DISABLED_KEpsilonInnerIterationsConvergeInAForcedPitch) {
+  double mean = 0.0;
+  const int at_cap = StepsAtTheInnerCap(TurbulenceModel::kKEpsilon, &mean);
+  std::printf("k-eps: %d of 20 steps at the cap, mean %.1f inner iterations\n", at_cap, mean);
+  EXPECT_LE(at_cap, 1);
+  EXPECT_LT(mean, 20.0);
+}
+
 }  // namespace
 }  // namespace lcokit::cfd
