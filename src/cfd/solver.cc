@@ -686,6 +686,18 @@ void FlowSolver::TurbulenceIteration(double cfl, std::array<double, 2>* residual
   // Measured after 1-5 (one thread): NACA 0012 Re 1e6 5 deg, 160 x 40: 333 iterations, CL
   // 0.5343, CD 0.01389 (SA 240, 0.5258, 0.01332). NATA (NACA 0015, Re 2.55e5, 300 x 40) and
   // NACA 0012 at Re 6e6: studies/cfd-validation/RESULTS.md, "k-epsilon".
+  // Unsteady (dual time), NOT fixed: on the seed grid the inner iterations stall (194 of 200
+  // forced-pitch steps at cfd.max_inner = 30). Measured (studies/cfd-validation/ke-unsteady.md):
+  // the residual left is at the upper trailing edge (cells (249-250, 8-15)); the physical time
+  // term does not help there (its cells are ~5e-7 in area, V/dtau at CFL 200 is ~10 times
+  // 3 V/(2 dt)); the mean flow alone (nu_t frozen) and the turbulence alone (mean flow frozen)
+  // each converge, together they do not. Part of the loop is non-local: u_tau of the upper TE
+  // face swings 3.8e-3 .. 8.9e-3 with a period of ~17 inner iterations, and f_mu ~ 0.0115 y+
+  // (0.03-0.3) of the cells above the TE follows it; holding u_tau within one step converges
+  // that step (21 iterations), holding it in every step does not, nor do under-relaxing it,
+  // extrapolating k and eps~ in time, or CFL 50, 20, 5. Coarse grids with few airfoil cells
+  // (128 x 28, 88) do not show it. Also seen: the upper wake cells behind the TE take the lower
+  // TE face as nearest wall (equal distances to the shared TE node, BuildGeometry's strict <).
   residual->fill(0.0);
   const int nt = TurbulenceVariableCount(options_.model);
   if (nt == 0) return;
