@@ -21,6 +21,14 @@
 namespace lcokit::cli {
 namespace {
 
+// What the embedded flow solver computes, as a summary names it.
+std::string CfdFlowLabel(const std::string& model) {
+  if (model == "euler") return "Euler";
+  if (model == "laminar") return "laminar Navier-Stokes";
+  return "RANS " + model;
+}
+
+
 struct CoupleFlags {
   MarchFlags march;
   std::string case_path, out, model;
@@ -164,8 +172,8 @@ int CommandCouple(const CoupleFlags& f) {
     } catch (const InputError& e) {
       throw InputError(c.source + ":" + e.where(), e.complaint());
     }
-    flow_description = fmt::format("RANS {} on NACA {} {}x{}, Re {:.4g}",
-                                   cfd::ToString(setup.solver.model), setup.section.code,
+    flow_description = fmt::format("{} on NACA {} {}x{}, Re {:.4g}", CfdFlowLabel(model),
+                                   setup.section.code,
                                    setup.grid.ni, setup.grid.nj, setup.reynolds);
     flow_module = coupling::MakeCfdFlowModule(std::move(cs));
   }
@@ -269,7 +277,7 @@ int CommandCouple(const CoupleFlags& f) {
   result.integration.steps = static_cast<long>(log.size());
   result.integration.wall_seconds = wall;
   config::Case shown = c;
-  shown.aero.model = analytic ? model : "RANS " + model;
+  shown.aero.model = analytic ? model : CfdFlowLabel(model);
   nlohmann::json j = SummaryJson(shown, result);
   j["integrator"]["method"] = "partitioned BDF2 (strong coupling, Aitken relaxation)";
   j["integrator"]["time_step_s"] = dt;
