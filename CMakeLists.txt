@@ -45,7 +45,7 @@ endfunction()
 lcokit_module(core DEPS Eigen3::Eigen Ceres::ceres fmt::fmt)
 lcokit_module(structure DEPS lcokit::core)
 lcokit_module(aero DEPS lcokit::core)
-lcokit_module(cfd DEPS lcokit::core PRIVATE_DEPS OpenMP::OpenMP_CXX)
+lcokit_module(cfd DEPS lcokit::core PRIVATE_DEPS OpenMP::OpenMP_CXX PkgConfig::FFTW3)
 lcokit_module(coupling DEPS lcokit::structure lcokit::aero lcokit::cfd)
 lcokit_module(march DEPS lcokit::coupling
   PRIVATE_DEPS SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared

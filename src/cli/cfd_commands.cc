@@ -12,6 +12,7 @@
 #include "lcokit/cfd/grid.h"
 #include "lcokit/cfd/grid_io.h"
 #include "lcokit/cfd/solver.h"
+#include "lcokit/cfd/time_mean.h"
 #include "lcokit/cfd/turbulence.h"
 #include "lcokit/core/atomic_file.h"
 
@@ -138,6 +139,7 @@ struct PolarFlags {
   std::vector<std::string> set;
   bool no_plots = false;
   bool cold_start = false;
+  bool no_unsteady_fallback = false;
 };
 
 // "-4,0,4" or "-4:16:2" (from:to:step, inclusive) or a mix "-4:4:2,6,8".
@@ -269,6 +271,24 @@ cfd::StructuredGrid GenerateChordGrid(const config::Case& c, const CfdSetup& set
 
 namespace {
 
+// The time-accurate fallback's settings (cfd.unsteady_*, and cfd.max_inner, cfd.inner_drop as
+// `cfd forced`), validated: InputError naming the case key.
+cfd::TimeMeanOptions TimeMeanOptionsOf(const config::Case& c) {
+  cfd::TimeMeanOptions o;
+  o.time = c.cfd.unsteady_time;
+  o.transient = c.cfd.unsteady_transient;
+  o.dt = c.cfd.unsteady_time_step;
+  o.settle_tolerance = c.cfd.unsteady_settle_tolerance;
+  o.max_inner = c.cfd.max_inner;
+  o.inner_drop = c.cfd.inner_drop;
+  try {
+    o.Validate();
+  } catch (const InputError& e) {
+    throw InputError(c.source + ":" + e.where(), e.complaint());
+  }
+  return o;
+}
+
 int CommandCfdPolar(const PolarFlags& f) {
   const config::Case c = LoadCfdCase(f.case_path, f.set, f.velocity, f.model, "a polar");
   const std::vector<double> alphas = ParseAlphaList(f.alpha);
@@ -279,6 +299,8 @@ int CommandCfdPolar(const PolarFlags& f) {
   const cfd::Naca4& section = setup.section;
   const double chord = go.chord;
   const double re = setup.reynolds;
+  const bool fallback = !f.no_unsteady_fallback;
+  const cfd::TimeMeanOptions to = TimeMeanOptionsOf(c);
   cfd::GridSummary gs;
   const cfd::StructuredGrid grid = GenerateCheckedGrid(c, setup, &gs);
   PrepareOutputDirectory(f.out);  // All input is valid from here on.
@@ -288,12 +310,17 @@ int CommandCfdPolar(const PolarFlags& f) {
       section.code, re, c.flow.velocity, chord, cfd::ToString(so.model), go.ni, go.nj, gs.message);
   Progress progress(fmt::format("polar {} angles", alphas.size()));
   nlohmann::json points = nlohmann::json::array();
+  // The first eleven columns are those of the steady polar; the rest are filled for the points
+  // computed time-accurately (empty otherwise).
   std::string csv =
       "alpha_deg,cl,cd,cd_pressure,cd_friction,cm,converged,status,iterations,residual_drop,"
-      "seconds\n";
+      "seconds,steady_status,cl_min,cl_max,cl_rms,cd_min,cd_max,cd_rms,cm_min,cm_max,cm_rms,"
+      "frequency_hz,strouhal,cl_half_difference,cd_half_difference,cm_half_difference,"
+      "physical_steps,inner_iterations_mean\n";
   std::unique_ptr<cfd::FlowSolver> previous;
-  int failed = 0;
-  std::vector<std::string> tags;
+  int failed = 0, unsteady_points = 0, converged_points = 0;
+  std::vector<std::string> tags, unsteady_tags;
+  std::vector<double> unsteady_alphas;
   for (size_t n = 0; n < alphas.size(); ++n) {
     cfd::FlowConditions fc;
     fc.alpha_deg = alphas[n];
@@ -309,40 +336,167 @@ int CommandCfdPolar(const PolarFlags& f) {
           fmt::format("alpha {:g} deg, iteration {}, CL {:.4f}", alphas[n], r.iteration, r.cl));
     });
     const bool converged = s.status == cfd::SteadySummary::Status::kConverged;
-    if (!converged) ++failed;
     const std::string tag = fmt::format("a{:+07.2f}", alphas[n]);
     tags.push_back(tag);
+    std::cerr << (converged ? "" : "WARNING: ")
+              << fmt::format("  alpha {:g} deg: {}\n", alphas[n], s.message);
+
+    // No steady state: the point time-accurately, from the steady iterate (from the last angle
+    // that did not diverge, or the free stream, after a divergence), on its own solver so that
+    // the next angle starts from the steady iterate as without the fallback.
+    std::unique_ptr<cfd::FlowSolver> marched;
+    std::optional<cfd::TimeMeanSummary> u;
+    cfd::WallDistribution mean_wall;
+    std::string start;
+    if (!converged && fallback) {
+      marched = std::make_unique<cfd::FlowSolver>(grid, chord, fc, so);
+      if (s.status != cfd::SteadySummary::Status::kDiverged) {
+        marched->CopyStateFrom(*solver);
+        start = "the steady iterate";
+      } else if (previous) {
+        marched->CopyStateFrom(*previous);
+        start = fmt::format("the flow at {:g} deg", previous->conditions().alpha_deg);
+      } else {
+        start = "the free stream";
+      }
+      const int steps = static_cast<int>(std::llround(to.time / to.dt));
+      std::cerr << fmt::format(
+          "  alpha {:g} deg: time-accurate from {}, {} steps of {:g} c/U ({:g} c/U, the first {:g} "
+          "discarded)\n",
+          alphas[n], start, steps, to.dt, to.time, to.transient);
+      Progress up(fmt::format("  alpha {:g} deg time-accurate", alphas[n]));
+      int wall_samples = 0;
+      u = cfd::SolveTimeMean(*marched, to, [&](const cfd::PhysicalStepRecord& r) {
+        up.Update(static_cast<double>(r.step) / steps,
+                  fmt::format("t {:.2f} c/U, CL {:.4f}, {} inner", r.time, r.loads.cl,
+                              r.inner_iterations));
+        if (r.diverged || r.time <= to.transient + 1e-9 * to.dt) return;
+        // Time-mean wall distributions (Cp, Cf, y+) over the averaging window.
+        const cfd::WallDistribution w = marched->ComputeWallDistribution();
+        if (wall_samples++ == 0) {
+          mean_wall = w;
+        } else {
+          for (size_t q = 0; q < w.cp.size(); ++q) {
+            mean_wall.cp[q] += w.cp[q];
+            mean_wall.cf[q] += w.cf[q];
+            mean_wall.y_plus[q] += w.y_plus[q];
+          }
+        }
+      });
+      for (size_t q = 0; q < mean_wall.cp.size(); ++q) {
+        mean_wall.cp[q] /= wall_samples;
+        mean_wall.cf[q] /= wall_samples;
+        mean_wall.y_plus[q] /= wall_samples;
+      }
+      up.Done(cfd::ToString(u->status));
+      std::cerr << (u->status == cfd::TimeMeanSummary::Status::kSettled ? "" : "WARNING: ")
+                << fmt::format("  alpha {:g} deg: {}\n", alphas[n], u->message);
+    }
+    const bool time_mean = u && u->status != cfd::TimeMeanSummary::Status::kDiverged;
+    const bool settled = u && u->status == cfd::TimeMeanSummary::Status::kSettled;
+    std::string status = cfd::ToString(s.status);
+    if (u) {
+      status = !time_mean ? "diverged" : settled ? "unsteady" : "unsteady not settled";
+      if (time_mean) {
+        ++unsteady_points;
+        unsteady_tags.push_back(tag);
+        unsteady_alphas.push_back(alphas[n]);
+      }
+    }
+    if (!converged && !settled) ++failed;
+    if (converged) ++converged_points;
     {
+      const cfd::FlowSolver& shown = time_mean ? *marched : *solver;
       AtomicOutputFile vtk(dir / ("flow_" + tag + ".vtk"));
-      cfd::WriteFlowVtk(vtk.stream(), *solver, chord);
+      cfd::WriteFlowVtk(vtk.stream(), shown, chord);
       vtk.Commit();
       AtomicOutputFile wall(dir / ("wall_" + tag + ".csv"));
-      cfd::WriteWallCsv(wall.stream(), solver->ComputeWallDistribution());
+      cfd::WriteWallCsv(wall.stream(), time_mean ? mean_wall : solver->ComputeWallDistribution());
       wall.Commit();
       AtomicOutputFile hist(dir / ("history_" + tag + ".csv"));
       cfd::WriteHistoryCsv(hist.stream(), s.history);
       hist.Commit();
+      if (u) {
+        AtomicOutputFile th(dir / ("unsteady_" + tag + ".csv"));
+        th.stream() << "t,t_s,cl,cd,cm,cd_pressure,cd_friction,inner_iterations,inner_converged\n";
+        for (const cfd::PhysicalStepRecord& r : u->history)
+          th.stream() << fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{}\n",
+                                     r.time, r.time * chord / c.flow.velocity, r.loads.cl,
+                                     r.loads.cd, r.loads.cm, r.loads.cd_pressure,
+                                     r.loads.cd_friction, r.inner_iterations,
+                                     r.inner_converged ? 1 : 0);
+        th.Commit();
+      }
     }
-    const cfd::Loads& l = s.loads;
-    csv += fmt::format("{:g},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{},{},{},{:.3e},{:.3f}\n",
-                       alphas[n], l.cl, l.cd, l.cd_pressure, l.cd_friction, l.cm, converged ? 1 : 0,
-                       cfd::ToString(s.status), s.iterations, s.residual_drop, s.seconds);
-    points.push_back({{"alpha_deg", alphas[n]},
-                      {"cl", l.cl},
-                      {"cd", l.cd},
-                      {"cm", l.cm},
-                      {"cd_pressure", l.cd_pressure},
-                      {"cd_friction", l.cd_friction},
-                      {"converged", converged},
-                      {"status", cfd::ToString(s.status)},
-                      {"iterations", s.iterations},
-                      {"residual_drop", s.residual_drop},
-                      {"seconds", s.seconds},
-                      {"message", s.message},
-                      {"flow_file", "flow_" + tag + ".vtk"},
-                      {"wall_file", "wall_" + tag + ".csv"}});
-    std::cerr << (converged ? "" : "WARNING: ")
-              << fmt::format("  alpha {:g} deg: {}\n", alphas[n], s.message);
+    const cfd::Loads& l = time_mean ? u->mean : s.loads;
+    const double seconds = s.seconds + (u ? u->seconds : 0.0);
+    csv += fmt::format("{:g},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{},{},{},{:.3e},{:.3f}", alphas[n],
+                       l.cl, l.cd, l.cd_pressure, l.cd_friction, l.cm, converged ? 1 : 0, status,
+                       s.iterations, s.residual_drop, seconds);
+    const double hz = time_mean ? u->frequency * c.flow.velocity / chord : 0.0;
+    if (time_mean) {
+      csv += fmt::format(
+          ",{},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.6g},{:.6g},{:.4g},"
+          "{:.4g},{:.4g},{},{:.2f}\n",
+          cfd::ToString(s.status), u->cl.min, u->cl.max, u->cl.rms, u->cd.min, u->cd.max,
+          u->cd.rms, u->cm.min, u->cm.max, u->cm.rms, hz, u->frequency, u->cl.half_difference(),
+          u->cd.half_difference(), u->cm.half_difference(), u->steps, u->inner_iterations_mean);
+    } else {
+      csv += "," + cfd::ToString(s.status) + std::string(16, ',') + "\n";
+    }
+    nlohmann::json point = {{"alpha_deg", alphas[n]},
+                            {"cl", l.cl},
+                            {"cd", l.cd},
+                            {"cm", l.cm},
+                            {"cd_pressure", l.cd_pressure},
+                            {"cd_friction", l.cd_friction},
+                            {"converged", converged},
+                            {"status", status},
+                            {"iterations", s.iterations},
+                            {"residual_drop", s.residual_drop},
+                            {"seconds", seconds},
+                            {"message", u ? u->message : s.message},
+                            {"flow_file", "flow_" + tag + ".vtk"},
+                            {"wall_file", "wall_" + tag + ".csv"}};
+    if (u) {
+      auto stats = [](const cfd::SampleStatistics& x) {
+        return nlohmann::json{{"mean", x.mean},
+                              {"min", x.min},
+                              {"max", x.max},
+                              {"rms", x.rms},
+                              {"first_half_mean", x.first_half_mean},
+                              {"second_half_mean", x.second_half_mean}};
+      };
+      const double sin_a = std::abs(std::sin(alphas[n] * M_PI / 180.0));
+      point["steady"] = {{"status", cfd::ToString(s.status)},
+                         {"iterations", s.iterations},
+                         {"residual_drop", s.residual_drop},
+                         {"seconds", s.seconds},
+                         {"message", s.message},
+                         {"cl", s.loads.cl},
+                         {"cd", s.loads.cd},
+                         {"cm", s.loads.cm}};
+      point["unsteady"] = {
+          {"status", cfd::ToString(u->status)},
+          {"message", u->message},
+          {"start", start},
+          {"steps", u->steps},
+          {"samples", u->samples},
+          {"window_c_over_u", u->window},
+          {"cl", time_mean ? stats(u->cl) : nlohmann::json()},
+          {"cd", time_mean ? stats(u->cd) : nlohmann::json()},
+          {"cm", time_mean ? stats(u->cm) : nlohmann::json()},
+          {"frequency_hz", hz},
+          {"strouhal_chord", time_mean ? u->frequency : 0.0},
+          {"strouhal_projected_height", time_mean ? u->frequency * sin_a : 0.0},
+          {"frequency_resolution_hz",
+           time_mean && u->window > 0.0 ? c.flow.velocity / chord / u->window : 0.0},
+          {"inner_iterations_mean", u->inner_iterations_mean},
+          {"steps_inner_not_converged", u->steps_inner_not_converged},
+          {"seconds", u->seconds},
+          {"history_file", "unsteady_" + tag + ".csv"}};
+    }
+    points.push_back(point);
     if (s.status != cfd::SteadySummary::Status::kDiverged) previous = std::move(solver);
   }
   progress.Done();
@@ -368,6 +522,16 @@ int CommandCfdPolar(const PolarFlags& f) {
                         {"residual_drop", so.residual_drop},
                         {"load_tolerance", so.load_tolerance},
                         {"warm_start", !f.cold_start}}},
+                      {"unsteady_fallback",
+                       fallback ? nlohmann::json{{"time_c_over_u", to.time},
+                                                 {"transient_c_over_u", to.transient},
+                                                 {"time_step_c_over_u", to.dt},
+                                                 {"time_step_s", to.dt * chord / c.flow.velocity},
+                                                 {"max_inner", to.max_inner},
+                                                 {"inner_drop", to.inner_drop},
+                                                 {"settle_tolerance", to.settle_tolerance},
+                                                 {"point_vortex", so.point_vortex}}
+                                : nlohmann::json(false)},
                       {"grid",
                        {{"ni", go.ni},
                         {"nj", go.nj},
@@ -376,7 +540,8 @@ int CommandCfdPolar(const PolarFlags& f) {
                         {"wall_spacing_chords", go.wall_spacing},
                         {"smoothing", gs.message}}},
                       {"points", points},
-                      {"not_converged", failed}};
+                      {"not_converged", failed},
+                      {"unsteady_points", unsteady_points}};
   WriteJson(dir / "polar.json", j);
 
   if (!f.no_plots) {
@@ -396,13 +561,25 @@ int CommandCfdPolar(const PolarFlags& f) {
         "set datafile separator ','\nset terminal pngcairo size 1500,500 enhanced font 'DejaVu "
         "Sans,11'\n"
         "set output '@polar.png@'\nset multiplot layout 1,3 title '{0}'\nset grid\nunset key\n"
-        "set xlabel 'alpha (deg)'\nset ylabel 'CL'\nplot 'polar.csv' skip 1 using 1:2 with "
-        "linespoints pt 7 lc rgb '#1f4e9c'\n"
-        "set xlabel 'CD'\nset ylabel 'CL'\nplot 'polar.csv' skip 1 using 3:2 with linespoints pt 7 "
-        "lc rgb '#9c1f1f'\n"
+        "set key bottom right\n"
+        // Filled circles: converged; open squares with min..max bars: time means of unsteady
+        // points; crosses: snapshots of points that neither converged nor were time-averaged.
+        "conv(x) = strcol(8) eq 'converged' ? x : NaN\n"
+        "unst(x) = (strcol(8) eq 'unsteady' || strcol(8) eq 'unsteady not settled') ? x : NaN\n"
+        "snap(x) = strcol(8) eq 'not converged' && abs($2) < 10 ? x : NaN\n"
+        "set xlabel 'alpha (deg)'\nset ylabel 'CL'\nplot 'polar.csv' skip 1 using 1:(conv($2)) "
+        "with linespoints pt 7 lc rgb '#1f4e9c' title 'steady', '' skip 1 using 1:(unst($2)):13:14 "
+        "with yerrorbars pt 4 ps 1.3 lc rgb '#c05a00' title 'unsteady: mean, min..max', '' skip 1 "
+        "using 1:(snap($2)) with points pt 2 lc rgb '#888888' title 'not converged'\n"
+        "set xlabel 'CD'\nset ylabel 'CL'\nplot 'polar.csv' skip 1 using (conv($3)):2 with "
+        "linespoints pt 7 lc rgb '#9c1f1f' title 'steady', '' skip 1 using (unst($3)):2:16:17:13:14 "
+        "with xyerrorbars pt 4 ps 1.3 lc rgb '#c05a00' title 'unsteady', '' skip 1 using "
+        "(snap($3)):2 with points pt 2 lc rgb '#888888' title 'not converged'\n"
         "set xlabel 'alpha (deg)'\nset ylabel 'CM (about x/c = {1:g})'\nplot 'polar.csv' skip 1 "
-        "using 1:6 with linespoints pt 7 lc rgb '#1f7a3a'\n"
-        "unset multiplot\n"
+        "using 1:(conv($6)) with linespoints pt 7 lc rgb '#1f7a3a' title 'steady', '' skip 1 using "
+        "1:(unst($6)):19:20 with yerrorbars pt 4 ps 1.3 lc rgb '#c05a00' title 'unsteady', '' skip "
+        "1 using 1:(snap($6)) with points pt 2 lc rgb '#888888' title 'not converged'\n"
+        "unset multiplot\nset key default\n"
         "set terminal pngcairo size 1000,650 enhanced font 'DejaVu Sans,11'\nset key outside "
         "right\n"
         "set output '@cp.png@'\nset title 'Pressure: {0}'\nset xlabel 'x/c'\nset ylabel "
@@ -412,18 +589,51 @@ int CommandCfdPolar(const PolarFlags& f) {
         "set ylabel 'RMS x-momentum residual'\nset logscale y\nplot {4}\n",
         title, k.moment_reference, cp_plot,
         so.model == cfd::TurbulenceModel::kEuler ? cp_plot : cf_plot, res_plot);
-    RunGnuplot(dir, script, {"polar.png", "cp.png", "cf.png", "convergence.png"});
+    std::vector<std::string> outputs = {"polar.png", "cp.png", "cf.png", "convergence.png"};
+    std::string unsteady_script;
+    if (!unsteady_tags.empty()) {
+      std::string cl_plot, cd_plot;
+      for (size_t n = 0; n < unsteady_tags.size(); ++n) {
+        const std::string sep = n == 0 ? "" : ", ";
+        cl_plot += fmt::format("{}'unsteady_{}.csv' using 1:3 with lines lw 1.2 title '{:g} deg'",
+                               sep, unsteady_tags[n], unsteady_alphas[n]);
+        cd_plot += fmt::format("{}'unsteady_{}.csv' using 1:4 with lines lw 1.2 title '{:g} deg'",
+                               sep, unsteady_tags[n], unsteady_alphas[n]);
+      }
+      unsteady_script = fmt::format(
+          "set terminal pngcairo size 1400,500 enhanced font 'DejaVu Sans,11'\n"
+          "set output '@unsteady.png@'\nunset logscale y\nunset title\nset multiplot layout 1,2 title "
+          "'Time-accurate points: {0} (averaged after t = {1:g} c/U)'\nset grid\nset key\n"
+          "set xlabel 't (c/U)'\nset ylabel 'CL'\nset arrow 1 from {1:g}, graph 0 to {1:g}, "
+          "graph 1 nohead dt 2\nplot {2}\nset ylabel 'CD'\nplot {3}\nunset multiplot\n",
+          title, to.transient, cl_plot, cd_plot);
+      outputs.push_back("unsteady.png");
+    }
+    RunGnuplot(dir, script + unsteady_script, outputs);
   }
   std::cout << fmt::format(
-      "lco cfd polar: {} angles, {} converged; wrote {}/polar.csv, polar.json, flow_*.vtk, "
-      "wall_*.csv{}\n",
-      alphas.size(), alphas.size() - failed, f.out,
-      f.no_plots ? "" : ", polar.png, cp.png, cf.png, convergence.png");
-  for (const auto& p : points)
-    std::cout << fmt::format(
-        "  alpha {:6.2f} deg  CL {:8.5f}  CD {:8.5f}  CM {:8.5f}  {} ({} iterations)\n",
-        p["alpha_deg"].get<double>(), p["cl"].get<double>(), p["cd"].get<double>(),
-        p["cm"].get<double>(), p["status"].get<std::string>(), p["iterations"].get<int>());
+      "lco cfd polar: {} angles, {} converged{}; wrote {}/polar.csv, polar.json, flow_*.vtk, "
+      "wall_*.csv{}{}\n",
+      alphas.size(), converged_points,
+      unsteady_points > 0 ? fmt::format(", {} time-accurate (unsteady)", unsteady_points) : "",
+      f.out, unsteady_points > 0 ? ", unsteady_*.csv" : "",
+      f.no_plots ? "" : unsteady_points > 0 ? ", polar.png, cp.png, cf.png, convergence.png, unsteady.png"
+                                            : ", polar.png, cp.png, cf.png, convergence.png");
+  for (const auto& p : points) {
+    std::cout << fmt::format("  alpha {:6.2f} deg  CL {:8.5f}  CD {:8.5f}  CM {:8.5f}  {} ",
+                             p["alpha_deg"].get<double>(), p["cl"].get<double>(),
+                             p["cd"].get<double>(), p["cm"].get<double>(),
+                             p["status"].get<std::string>());
+    if (p.contains("unsteady") && !p["unsteady"]["cl"].is_null()) {
+      const nlohmann::json& q = p["unsteady"];
+      std::cout << fmt::format("(time mean; CL {:.4f}..{:.4f}, f {:.3g} Hz, St_c {:.3f}; {} steps)\n",
+                               q["cl"]["min"].get<double>(), q["cl"]["max"].get<double>(),
+                               q["frequency_hz"].get<double>(), q["strouhal_chord"].get<double>(),
+                               q["steps"].get<int>());
+    } else {
+      std::cout << fmt::format("({} iterations)\n", p["iterations"].get<int>());
+    }
+  }
   return failed == 0 ? 0 : 1;
 }
 
@@ -460,6 +670,9 @@ void AddCfdCommands(CLI::App& app, int* exit_code) {
   polar->add_option("--set", pf->set, "Override a case key: --set cfd.ni=400 (repeatable)");
   polar->add_flag("--cold-start", pf->cold_start,
                   "Start every angle from the free stream (default: from the previous angle)");
+  polar->add_flag("--no-unsteady-fallback", pf->no_unsteady_fallback,
+                  "Report a point that does not converge as such (default: compute it "
+                  "time-accurately and report its time mean, cfd.unsteady_*)");
   polar->add_flag("--no-plots", pf->no_plots, "Skip the PNG plots");
   polar->add_option("--out", pf->out, "Output folder")->required();
   polar->callback([pf, exit_code]() { *exit_code = CommandCfdPolar(*pf); });

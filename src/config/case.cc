@@ -80,6 +80,10 @@ const std::vector<Spec>& Specs() {
       {{"cfd.max_inner", "-", "pseudo-time iterations per physical step, at most", false}, Kind::kNumber, Rule::kPositive, {}},
       {{"cfd.inner_drop", "-", "inner convergence: residual drop per physical step", false}, Kind::kNumber, Rule::kPositive, {}},
       {{"cfd.checkpoint_every", "-", "physical steps between checkpoints of a forced run", false}, Kind::kNumber, Rule::kPositive, {}},
+      {{"cfd.unsteady_time", "c/U", "time-accurate fallback of a polar point that does not converge: marched time", false}, Kind::kNumber, Rule::kPositive, {}},
+      {{"cfd.unsteady_transient", "c/U", "time-accurate fallback: start discarded before averaging", false}, Kind::kNumber, Rule::kNonNegative, {}},
+      {{"cfd.unsteady_time_step", "c/U", "time-accurate fallback: physical time step", false}, Kind::kNumber, Rule::kPositive, {}},
+      {{"cfd.unsteady_settle_tolerance", "-", "time-accurate fallback: largest difference of the half-window means of CL, CD, CM", false}, Kind::kNumber, Rule::kPositive, {}},
       {{"cfd.moment_reference", "chords", "moment reference point aft of the leading edge (default: the elastic axis)", false}, Kind::kNumber, Rule::kAny, {}},
       {{"coupling.steps_per_cycle", "-", "coupled time steps per period of the highest in-vacuo mode", false}, Kind::kNumber, Rule::kPositive, {}},
       {{"coupling.time_step", "s", "coupled physical time step (default: from steps_per_cycle)", false}, Kind::kNumber, Rule::kPositive, {}},
@@ -537,6 +541,25 @@ Case ParseCase(const std::string& text, const std::string& source,
     p.Fail("cfd.inner_drop", fmt::format("{} must be below 1 (a drop, e.g. 1e-2)", cfd.inner_drop));
   }
   cfd.checkpoint_every = integer("cfd.checkpoint_every", cfd.checkpoint_every, 1, 100000000);
+  cfd.unsteady_time = p.Number("cfd.unsteady_time", cfd.unsteady_time);
+  cfd.unsteady_transient = p.Number("cfd.unsteady_transient", cfd.unsteady_transient);
+  cfd.unsteady_time_step = p.Number("cfd.unsteady_time_step", cfd.unsteady_time_step);
+  cfd.unsteady_settle_tolerance = p.Number("cfd.unsteady_settle_tolerance", cfd.unsteady_settle_tolerance);
+  if (cfd.unsteady_transient >= cfd.unsteady_time) {
+    p.Fail(p.Has("cfd.unsteady_transient") ? "cfd.unsteady_transient" : "cfd.unsteady_time",
+           fmt::format("unsteady_transient = {} c/U must be shorter than unsteady_time = {} c/U (the rest is averaged)",
+                       cfd.unsteady_transient, cfd.unsteady_time));
+  }
+  if ((cfd.unsteady_time - cfd.unsteady_transient) / cfd.unsteady_time_step < 16.0) {
+    p.Fail(p.Has("cfd.unsteady_time_step") ? "cfd.unsteady_time_step" : "cfd.unsteady_time",
+           fmt::format("unsteady_time_step = {} c/U leaves fewer than 16 steps in the averaging window "
+                       "(unsteady_time {} minus unsteady_transient {} c/U)",
+                       cfd.unsteady_time_step, cfd.unsteady_time, cfd.unsteady_transient));
+  }
+  if (cfd.unsteady_time / cfd.unsteady_time_step > 1e7) {
+    p.Fail("cfd.unsteady_time_step", fmt::format("{} c/U over unsteady_time = {} c/U is more than 1e7 steps",
+                                                 cfd.unsteady_time_step, cfd.unsteady_time));
+  }
   CouplingSettings& cp = c.coupling;
   cp.steps_per_cycle = integer("coupling.steps_per_cycle", cp.steps_per_cycle, 8, 100000);
   cp.time_step = p.Number("coupling.time_step", 0.0);

@@ -61,6 +61,12 @@ struct CfdSettings {
   int max_inner = 30;
   double inner_drop = 1e-1;  // With the extrapolated start (solver.h, DualTimeOptions).
   int checkpoint_every = 20;
+  // Time-accurate fallback of lco cfd polar for points that do not converge (cfd/time_mean.h):
+  // marched time, discarded transient and physical step in c / U, settling tolerance.
+  double unsteady_time = 40.0;
+  double unsteady_transient = 10.0;
+  double unsteady_time_step = 0.05;
+  double unsteady_settle_tolerance = 0.01;
 };
 
 // Strongly coupled runs (lco couple; keys under coupling.).
