@@ -32,7 +32,8 @@ def read_polar(run):
     with open(path) as f:
         for r in csv.DictReader(f):
             a = float(r["alpha_deg"])
-            rows[a] = {k: (float(v) if k not in ("status",) else v) for k, v in r.items()}
+            rows[a] = {k: (v if k in ("status", "steady_status") or v == "" else float(v))
+                       for k, v in r.items()}
     return rows
 
 

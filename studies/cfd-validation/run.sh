@@ -7,12 +7,16 @@
 #
 # Usage: studies/cfd-validation/run.sh [--quick] [--keep] [SECTION ...]
 #   SECTION: grid farfield nata nata-ke beta nata-fine (default: all, in that order; out/ is
-#   cleared only when all sections run). --quick: the two coarsest 0012 levels, fewer angles and
-#   betas, no fine NATA grid (a few minutes; to check the script, not for the numbers).
+#   cleared only when all sections run), and the post-stall sections nata-stall and
+#   nata-stall-fine (only when named: an hour of machine time; tables from stall_report.py in
+#   out/stall_tables.md). --quick: the two coarsest 0012 levels, fewer angles and betas, no fine
+#   NATA grid (a few minutes; to check the script, not for the numbers); with nata-stall: SA
+#   only, 16 and 20 deg, 20 c/U.
+#   LCO=path runs another binary (e.g. a copy, while build/ is rebuilt).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
-lco=$root/build/bin/lco
+lco=${LCO:-$root/build/bin/lco}
 case=$root/models/nata.toml
 out=$here/out
 [ -x "$lco" ] || { echo "run.sh: $lco not found (build first: scripts/setup)" >&2; exit 2; }
@@ -24,9 +28,9 @@ for a in "$@"; do
   case $a in
     --quick) quick=1 ;;
     --keep) keep=1 ;;
-    grid | farfield | nata | nata-ke | beta | nata-fine) sections+=("$a") ;;
+    grid | farfield | nata | nata-ke | beta | nata-fine | nata-stall | nata-stall-fine) sections+=("$a") ;;
     *)
-      echo "run.sh: unknown argument '$a' (--quick, grid, farfield, nata, nata-ke, beta, nata-fine)" >&2
+      echo "run.sh: unknown argument '$a' (--quick, grid, farfield, nata, nata-ke, beta, nata-fine, nata-stall, nata-stall-fine)" >&2
       exit 2
       ;;
   esac
@@ -42,6 +46,16 @@ echo "quick=$quick" >"$out/mode.txt"
 # polar NAME ARGS...: one `lco cfd polar` into out/NAME (log in out/NAME.log). A non-zero exit
 # (some angle not converged) is a result, recorded in timings.csv, not a failure of the study.
 # --keep: skip a polar whose out/NAME/polar.csv exists (resume an interrupted run).
+# The steady sections run with --no-unsteady-fallback (as when they were first run: a point that
+# does not converge is reported as such); stall_polar NAME ARGS... computes those points
+# time-accurately (the default of lco cfd polar).
+fallback=(--no-unsteady-fallback)
+stall_polar() {
+  local saved=("${fallback[@]}")
+  fallback=()
+  polar "$@"
+  fallback=("${saved[@]}")
+}
 polar() {
   local name=$1
   shift
@@ -52,8 +66,8 @@ polar() {
   local t0 rc=0 dt
   t0=$(date +%s.%N)
   rm -rf "${out:?}/$name"
-  echo "lco cfd polar models/nata.toml $* --no-plots --out out/$name" >"$out/$name.cmd"
-  "$lco" cfd polar "$case" "$@" --no-plots --out "$out/$name" >"$out/$name.log" 2>&1 || rc=$?
+  echo "lco cfd polar models/nata.toml $* ${fallback[*]} --no-plots --out out/$name" >"$out/$name.cmd"
+  "$lco" cfd polar "$case" "$@" "${fallback[@]}" --no-plots --out "$out/$name" >"$out/$name.log" 2>&1 || rc=$?
   dt=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
   echo "$name,$dt,$rc" >>"$out/timings.csv"
   printf '  %-40s %7s s  exit %d\n' "$name" "$dt" "$rc" >&2
@@ -121,6 +135,31 @@ for section in "${sections[@]}"; do
         --set cfd.airfoil_cells=400 --set cfd.wall_spacing=5e-5 --set cfd.max_iterations=1500 \
         --set cfd.cfl=50
       ;;
+    nata-stall)
+      # Past stall with the time-accurate fallback (cfd.unsteady_* defaults: 40 c/U in steps of
+      # 0.05, the first 10 discarded). In sequence, one thread each (OMP_NUM_THREADS=1 from the
+      # caller); the most informative first: SA, SST, Euler, then k-eps (whose steady points
+      # need up to 2500 iterations: 3000 here, every 4 deg).
+      echo "NACA 0015, NATA condition, 300 x 40, past stall (time-accurate fallback)" >&2
+      if [ $quick = 1 ]; then
+        stall_polar stall-sa-300x40 --alpha 16,20 --model sa --set cfd.max_iterations=600 \
+          --set cfd.unsteady_time=20 --set cfd.unsteady_transient=5
+        continue
+      fi
+      for m in sa sst; do
+        stall_polar "stall-$m-300x40" --alpha -4:20:2 --model "$m" --set cfd.max_iterations=1500
+      done
+      stall_polar stall-euler-300x40 --alpha -4:20:4 --model euler --set cfd.max_iterations=1500
+      stall_polar stall-ke-300x40 --alpha -4:20:4 --model ke --set cfd.max_iterations=3000
+      ;;
+    nata-stall-fine)
+      [ $quick = 1 ] && continue
+      # 600 x 80 (every spacing halved, CFL 50 as nata-fine) near stall, SA: 12-18 deg.
+      echo "NACA 0015, NATA condition, 600 x 80, SA near stall" >&2
+      stall_polar stall-sa-600x80 --alpha 12:18:2 --model sa --set cfd.ni=600 --set cfd.nj=80 \
+        --set cfd.airfoil_cells=400 --set cfd.wall_spacing=5e-5 --set cfd.max_iterations=3000 \
+        --set cfd.cfl=50
+      ;;
     beta)
       echo "NACA 0015, NATA condition, alpha 4, SA: artificial compressibility beta" >&2
       betas=(1 2 5 10 20)
@@ -132,5 +171,6 @@ done
 
 # Tables (out/tables.md) and the gnuplot script of the plots (out/plots.gp -> out/*.png).
 python3 "$here/report.py" "$out" >"$out/tables.md"
+python3 "$here/stall_report.py" "$out" >"$out/stall_tables.md"
 (cd "$out" && gnuplot plots.gp) || echo "run.sh: gnuplot failed (the tables are written)" >&2
-cat "$out/tables.md"
+cat "$out/tables.md" "$out/stall_tables.md"

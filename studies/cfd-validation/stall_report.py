@@ -1,0 +1,96 @@
+#!/usr/bin/env python3
+"""Tables (markdown, stdout) of the post-stall study (run.sh sections nata-stall, nata-stall-fine).
+
+Usage: stall_report.py OUT   (OUT: studies/cfd-validation/out)
+
+Reads OUT/stall-*/polar.json (lco cfd polar with the time-accurate fallback). Per run: the lift
+slope (least squares over the converged points in -4..6 deg), CLmax and the stall angle (the
+largest CL among converged points and its angle; the first non-converged angle after it), and
+every point with its status; the unsteady points with their time-mean loads, min..max, rms,
+shedding frequency, Strouhal numbers and the half-window drift. Only runs that exist are shown.
+"""
+import glob
+import json
+import math
+import os
+import sys
+
+OUT = sys.argv[1]
+NAMES = {"sa": "SA", "sst": "SST", "ke": "k-eps", "euler": "Euler", "laminar": "laminar"}
+
+
+def fit_slope(points):
+    pts = [(p["alpha_deg"], p["cl"]) for p in points
+           if p["status"] == "converged" and -4.0 - 1e-9 <= p["alpha_deg"] <= 6.0 + 1e-9]
+    if len(pts) < 2:
+        return None, len(pts)
+    n = len(pts)
+    ma = sum(a for a, _ in pts) / n
+    mc = sum(c for _, c in pts) / n
+    sxx = sum((a - ma) ** 2 for a, _ in pts)
+    sxy = sum((a - ma) * (c - mc) for a, c in pts)
+    return sxy / sxx, n
+
+
+def main():
+    runs = sorted(glob.glob(os.path.join(OUT, "stall-*", "polar.json")))
+    if not runs:
+        print("(no stall-* runs in %s)" % OUT)
+        return
+    summary, details = [], []
+    for path in runs:
+        run = os.path.basename(os.path.dirname(path))
+        j = json.load(open(path))
+        model = NAMES.get(j["solver"]["model"], j["solver"]["model"])
+        g = j["grid"]
+        grid = "%dx%d" % (g["ni"], g["nj"])
+        pts = j["points"]
+        slope, nfit = fit_slope(pts)
+        conv = [p for p in pts if p["status"] == "converged"]
+        best = max(conv, key=lambda p: p["cl"]) if conv else None
+        after = [p for p in pts if best and p["alpha_deg"] > best["alpha_deg"]]
+        first_after = after[0] if after else None
+        unst = [p for p in pts if p.get("unsteady") and p["unsteady"].get("cl")]
+        ustr = ", ".join("%g: %.3f/%.3f" % (p["alpha_deg"], p["cl"], p["cd"]) for p in unst)
+        summary.append("| %s | %s | %s | %s | %d | %s | %s | %s | %s |" % (
+            model, grid,
+            "%.3f" % (slope * 180 / math.pi) if slope else "-",
+            "%.4f" % slope if slope else "-", nfit,
+            "%.4f" % best["cl"] if best else "-",
+            "%g deg" % best["alpha_deg"] if best else "-",
+            "%g deg (%s)" % (first_after["alpha_deg"], first_after["status"]) if first_after else "-",
+            ustr or "-"))
+        details.append("\n### %s %s (%s)\n" % (model, grid, run))
+        details.append("| alpha | CL | CD | CM | status | steady it. (drop) | CL min..max | CL rms | CD min..max | f (Hz) | St_c | St_h | drift CL/CD/CM | steps, inner/step, not inner-conv. | seconds |")
+        details.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+        for p in pts:
+            u = p.get("unsteady")
+            base = "| %g | %.4f | %.5f | %.4f | %s | %d (%.1e) |" % (
+                p["alpha_deg"], p["cl"], p["cd"], p["cm"], p["status"], p["iterations"],
+                p["residual_drop"])
+            if u and u.get("cl"):
+                cl, cd, cm = u["cl"], u["cd"], u["cm"]
+                drift = "%.3f/%.3f/%.3f" % (cl["second_half_mean"] - cl["first_half_mean"],
+                                            cd["second_half_mean"] - cd["first_half_mean"],
+                                            cm["second_half_mean"] - cm["first_half_mean"])
+                base += " %.3f..%.3f | %.4f | %.4f..%.4f | %.2f | %.3f | %.3f | %s | %d, %.1f, %d | %.0f |" % (
+                    cl["min"], cl["max"], cl["rms"], cd["min"], cd["max"], u["frequency_hz"],
+                    u["strouhal_chord"], u["strouhal_projected_height"], drift, u["steps"],
+                    u["inner_iterations_mean"], u["steps_inner_not_converged"], p["seconds"])
+            elif u:
+                base += " %s | | | | | | | %d, %.1f, %d | %.0f |" % (
+                    u["message"].replace("|", "/"), u["steps"], u["inner_iterations_mean"],
+                    u["steps_inner_not_converged"], p["seconds"])
+            else:
+                base += " | | | | | | | | %.0f |" % p["seconds"]
+            details.append(base)
+    print("### Post-stall polars with the time-accurate fallback (NACA 0015, NATA condition)\n")
+    print("Slope: least squares over the converged points in -4..6 deg. CLmax: largest converged CL.")
+    print("Unsteady: time-mean CL/CD of the points computed time-accurately.\n")
+    print("| model | grid | slope (1/rad) | slope (1/deg) | fit points | CLmax | at | next angle | unsteady alpha: mean CL/CD |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    print("\n".join(summary))
+    print("\n".join(details))
+
+
+main()
