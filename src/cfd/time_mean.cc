@@ -152,6 +152,7 @@ TimeMeanSummary SolveTimeMean(FlowSolver& solver, const TimeMeanOptions& options
   dual.dt = options.dt;
   dual.max_inner = options.max_inner;
   dual.inner_drop = options.inner_drop;
+  dual.extrapolate = options.extrapolate;
   solver.StartUnsteady(dual);
   const StructuredGrid grid = solver.grid();  // At rest: every step "moves" it to itself.
   const SectionMotion rest;
@@ -159,7 +160,14 @@ TimeMeanSummary SolveTimeMean(FlowSolver& solver, const TimeMeanOptions& options
   const int steps = static_cast<int>(std::llround(options.time / options.dt));
   int total_inner = 0;
   for (int n = 1; n <= steps; ++n) {
-    const PhysicalStepRecord r = solver.Step(grid, rest, pivot);
+    PhysicalStepRecord r = solver.Step(grid, rest, pivot);
+    if (!r.diverged && std::max({std::abs(r.loads.cl), std::abs(r.loads.cd),
+                                 std::abs(r.loads.cm)}) > 1e3) {
+      r.diverged = true;
+      r.message = fmt::format(
+          "diverged at physical step {} (t = {:.6g}): loads blown up (CL {:.4g}, CD {:.4g})", n,
+          r.time, r.loads.cl, r.loads.cd);
+    }
     s.history.push_back(r);
     s.steps = n;
     total_inner += r.inner_iterations;

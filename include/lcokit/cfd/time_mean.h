@@ -45,6 +45,14 @@ struct TimeMeanOptions {
   double dt = 0.05;
   int max_inner = 30;        // Pseudo-time iterations per physical step (DualTimeOptions).
   double inner_drop = 1e-1;  // Inner convergence (DualTimeOptions::inner_drop).
+  // Start each step's inner iterations from the extrapolation 2 W^n - W^(n-1) in time
+  // (DualTimeOptions::extrapolate, on by default there). Off here: past stall the inner
+  // iterations do not reach the inner drop within max_inner, and the extrapolation then
+  // amplifies what is left step after step (SA, seed grid, 16 deg, dt 0.05, 30 inner: CL
+  // oscillating from step to step from t ~ 1 and blowing up at t = 10; dt 0.02: at t = 1.3).
+  // From the previous level the same march is smooth, and its loads agree with 100 inner
+  // iterations with the extrapolation to 0.1 % (mean CL 0.4680 against 0.4688 over 3 c/U).
+  bool extrapolate = false;
   // Settled: the means of CL, CD and CM over the two halves of the window differ by less than
   // this (coefficient units; 0.01 is ~1 % of a post-stall CL, ~5 % of its CD).
   double settle_tolerance = 0.01;
@@ -88,7 +96,8 @@ std::string ToString(TimeMeanSummary::Status status);
 
 // Marches `solver` (its current state, grid at rest) over options.time; `progress` is called
 // after every physical step if set. On return the solver holds the final instant. A divergence
-// (NaN in a step) ends the march with kDiverged and the statistics of nothing.
+// (NaN in a step, or |CL|, |CD| or |CM| above 1e3: a blow-up the NaN test would see only much
+// later) ends the march with kDiverged and the statistics of nothing.
 TimeMeanSummary SolveTimeMean(
     FlowSolver& solver, const TimeMeanOptions& options,
     const std::function<void(const PhysicalStepRecord&)>& progress = nullptr);
