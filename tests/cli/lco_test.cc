@@ -460,6 +460,78 @@ TEST_F(Lco, CfdPolarWritesThePolarAndOneFlowFilePerAngle) {
   ExpectNoTemporaries(out);
 }
 
+TEST_F(Lco, CfdPolarComputesAPointPastStallTimeAccurately) {
+  // Laminar NACA 0015 at 20 deg, Re 2.55e5, on a coarse grid: massively separated, the steady
+  // iterations do not converge (200 here) and the time-accurate march sheds vortices (measured:
+  // CL 0.32-0.87 at f c/U 0.198, 40 c/U in steps of 0.15 with 15 inner iterations, 267 steps,
+  // ~9 s of CPU; 30 inner iterations give the same mean CL to 1e-3). Over the 30 c/U window
+  // (six periods) the half-window means of CL differ by 0.033: not settled at the default
+  // 0.01 (exit 1, status "unsteady not settled"; not rerun here, for time), settled at 0.05.
+  const fs::path out = tmp_ / "stall";
+  std::vector<std::string> args = {"cfd", "polar", "models/nata.toml", "--alpha", "20", "--model",
+                                   "laminar", "--set", "cfd.ni=96", "--set", "cfd.nj=24", "--set",
+                                   "cfd.airfoil_cells=64", "--set", "cfd.wall_spacing=2e-3", "--set",
+                                   "cfd.max_iterations=200", "--set", "cfd.unsteady_time=40", "--set",
+                                   "cfd.unsteady_transient=10", "--set", "cfd.unsteady_time_step=0.15",
+                                   "--set", "cfd.max_inner=15", "--set",
+                                   "cfd.unsteady_settle_tolerance=0.05", "--out", out.string()};
+  const Result r = Run(args);
+  ASSERT_EQ(r.code, 0) << r.err;  // Every point converged or settled unsteady.
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(out / "polar.json"));
+  ASSERT_EQ(j["points"].size(), 1u);
+  const nlohmann::json& p = j["points"][0];
+  EXPECT_EQ(p["status"], "unsteady");
+  EXPECT_FALSE(p["converged"].get<bool>());
+  EXPECT_EQ(p["steady"]["status"], "not converged");
+  EXPECT_EQ(p["steady"]["iterations"], 200);
+  const nlohmann::json& u = p["unsteady"];
+  EXPECT_EQ(u["status"], "settled");
+  EXPECT_EQ(u["steps"], 267);
+  EXPECT_EQ(u["samples"], 201);  // t > 10 c/U: steps 67 to 267.
+  for (const char* c : {"cl", "cd", "cm"}) {
+    const double mean = u[c]["mean"], lo = u[c]["min"], hi = u[c]["max"], rms = u[c]["rms"];
+    EXPECT_TRUE(std::isfinite(mean)) << c;
+    EXPECT_LT(lo, mean) << c;
+    EXPECT_LT(mean, hi) << c;
+    EXPECT_GT(rms, 0.0) << c;
+    EXPECT_LT(rms, 0.5 * (hi - lo)) << c;
+    EXPECT_EQ(p[c].get<double>(), mean) << c;  // The point's loads are the time means.
+    const double drift = u[c]["second_half_mean"].get<double>() - u[c]["first_half_mean"].get<double>();
+    EXPECT_LT(std::abs(drift), 0.05) << c;  // What "settled" means.
+  }
+  // Vortex shedding, not a flow settling to a steady state: CL swings by more than 0.2, at a
+  // frequency with at least four periods in the 30 c/U window and ten steps per period.
+  EXPECT_GT(u["cl"]["max"].get<double>() - u["cl"]["min"].get<double>(), 0.2);
+  const double st = u["strouhal_chord"];
+  EXPECT_GT(st, 4.0 / 30.0);
+  EXPECT_LT(st, 1.0 / (10 * 0.15));
+  EXPECT_NEAR(u["frequency_hz"].get<double>(), st * 18.0 / 0.2128, 1e-9);
+  EXPECT_NEAR(u["strouhal_projected_height"].get<double>(), st * std::sin(20.0 * M_PI / 180.0), 1e-12);
+  // polar.csv: the status, the steady status and the extra columns; the load history.
+  const std::vector<std::string> rows = Lines(ReadFile(out / "polar.csv"));
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_PRED2(Contains, rows[0], ",status,iterations,residual_drop,seconds,steady_status,cl_min,cl_max");
+  EXPECT_PRED2(Contains, rows[1], ",0,unsteady,200,");
+  EXPECT_PRED2(Contains, rows[1], ",not converged,");
+  EXPECT_EQ(Lines(ReadFile(out / "unsteady_a+020.00.csv")).size(), 268u);
+  EXPECT_TRUE(fs::exists(out / "wall_a+020.00.csv"));
+  EXPECT_TRUE(fs::exists(out / "flow_a+020.00.vtk"));
+  ExpectNoTemporaries(out);
+
+  // --no-unsteady-fallback: the steady answer, reported as not converged, no march.
+  const fs::path off = tmp_ / "off";
+  args.back() = off.string();
+  args.push_back("--no-unsteady-fallback");
+  const Result r3 = Run(args);
+  EXPECT_EQ(r3.code, 1) << r3.err;
+  const nlohmann::json j3 = nlohmann::json::parse(ReadFile(off / "polar.json"));
+  EXPECT_EQ(j3["points"][0]["status"], "not converged");
+  EXPECT_FALSE(j3["points"][0].contains("unsteady"));
+  EXPECT_EQ(j3["points"][0]["cl"], p["steady"]["cl"]);
+  EXPECT_FALSE(fs::exists(off / "unsteady_a+020.00.csv"));
+  EXPECT_EQ(j3["unsteady_fallback"], false);
+}
+
 TEST_F(Lco, CfdPolarRejectsBadInputWithOneLine) {
   const fs::path out = tmp_ / "polar";
   auto polar = [&](std::vector<std::string> extra) {
@@ -478,6 +550,15 @@ TEST_F(Lco, CfdPolarRejectsBadInputWithOneLine) {
   ExpectRejected(polar({"--alpha", "0", "--velocity", "0"}), {"--velocity", "0"}, out);
   // A grid that folds (the generator's wall blend near the trailing edge with a coarse spacing).
   ExpectRejected(polar({"--alpha", "0", "--set", "cfd.wall_spacing=1e-3"}), {"cfd", "folds", "wall_spacing 0.001"}, out);
+  // The time-accurate fallback's keys.
+  ExpectRejected(polar({"--alpha", "0", "--set", "cfd.unsteady_time=-1"}), {"--set cfd.unsteady_time", "-1", "positive"}, out);
+  ExpectRejected(polar({"--alpha", "0", "--set", "cfd.unsteady_time_step=0"}), {"--set cfd.unsteady_time_step", "0", "positive"}, out);
+  ExpectRejected(polar({"--alpha", "0", "--set", "cfd.unsteady_transient=-2"}), {"--set cfd.unsteady_transient", "-2", "negative"}, out);
+  ExpectRejected(polar({"--alpha", "0", "--set", "cfd.unsteady_settle_tolerance=-0.1"}), {"--set cfd.unsteady_settle_tolerance", "-0.1"}, out);
+  ExpectRejected(polar({"--alpha", "0", "--set", "cfd.unsteady_transient=40"}), {"--set cfd.unsteady_transient", "40", "shorter than unsteady_time"}, out);
+  ExpectRejected(polar({"--alpha", "0", "--set", "cfd.unsteady_time_step=2"}), {"--set cfd.unsteady_time_step", "2", "fewer than 16 steps"}, out);
+  ExpectRejected(polar({"--alpha", "0", "--set", "cfd.unsteady_tme=30"}), {"--set cfd.unsteady_tme", "unknown key", "cfd.unsteady_time"}, out);
+  ExpectRejected(polar({"--alpha", "0", "--set", "cfd.unsteady_time=\"long\""}), {"--set cfd.unsteady_time", "not a number"}, out);
 }
 
 // ---------------------------------------------------------------------------------------------
