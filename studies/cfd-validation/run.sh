@@ -138,19 +138,25 @@ for section in "${sections[@]}"; do
     nata-stall)
       # Past stall with the time-accurate fallback (cfd.unsteady_* defaults: 40 c/U in steps of
       # 0.05, the first 10 discarded). In sequence, one thread each (OMP_NUM_THREADS=1 from the
-      # caller); the most informative first: SA, SST, Euler, then k-eps (whose steady points
-      # need up to 2500 iterations: 3000 here, every 4 deg).
+      # caller); SA first (the whole polar), then SST, k-eps, Euler.
       echo "NACA 0015, NATA condition, 300 x 40, past stall (time-accurate fallback)" >&2
       if [ $quick = 1 ]; then
         stall_polar stall-sa-300x40 --alpha 16,20 --model sa --set cfd.max_iterations=600 \
           --set cfd.unsteady_time=20 --set cfd.unsteady_transient=5
         continue
       fi
-      for m in sa sst; do
-        stall_polar "stall-$m-300x40" --alpha -4:20:2 --model "$m" --set cfd.max_iterations=1500
-      done
-      stall_polar stall-euler-300x40 --alpha -4:20:4 --model euler --set cfd.max_iterations=1500
-      stall_polar stall-ke-300x40 --alpha -4:20:4 --model ke --set cfd.max_iterations=3000
+      stall_polar stall-sa-300x40 --alpha -4:20:2 --model sa --set cfd.max_iterations=1500
+      # The others (time: 10 min per unsteady point with the defaults on the shared machine) with
+      # steps of 0.1 c/U (40 c/U, the first 10 discarded), and only near and past stall every
+      # 4 deg (their attached points: the nata section and the k-epsilon section), from 12 deg
+      # cold with 3000 iterations.
+      cheap=(--set cfd.unsteady_time_step=0.1)
+      stall_polar stall-sst-300x40 --alpha 12:20:4 --model sst --set cfd.max_iterations=3000 \
+        "${cheap[@]}"
+      stall_polar stall-ke-300x40 --alpha 12,20 --model ke --set cfd.max_iterations=3000 \
+        "${cheap[@]}"
+      stall_polar stall-euler-300x40 --alpha 12:20:4 --model euler --set cfd.max_iterations=1500 \
+        "${cheap[@]}"
       ;;
     nata-stall-fine)
       [ $quick = 1 ] && continue

@@ -9,6 +9,7 @@ largest CL among converged points and its angle; the first non-converged angle a
 every point with its status; the unsteady points with their time-mean loads, min..max, rms,
 shedding frequency, Strouhal numbers and the half-window drift. Only runs that exist are shown.
 """
+import csv
 import glob
 import json
 import math
@@ -17,6 +18,25 @@ import sys
 
 OUT = sys.argv[1]
 NAMES = {"sa": "SA", "sst": "SST", "ke": "k-eps", "euler": "Euler", "laminar": "laminar"}
+
+
+LATE = 15.0  # c/U: the late-window means are over the last LATE convective times of the march.
+
+
+def late_means(run_dir, alpha):
+    """Means of CL, CD over the last LATE c/U of unsteady_<tag>.csv (a longer transient than the
+    run's, for points whose stall developed late), or None."""
+    path = os.path.join(run_dir, "unsteady_a%+07.2f.csv" % alpha)
+    if not os.path.exists(path):
+        return None
+    rows = list(csv.DictReader(open(path)))
+    if not rows:
+        return None
+    t_end = float(rows[-1]["t"])
+    late = [r for r in rows if float(r["t"]) > t_end - LATE + 1e-9]
+    n = len(late)
+    return (sum(float(r["cl"]) for r in late) / n, sum(float(r["cd"]) for r in late) / n,
+            t_end)
 
 
 def fit_slope(points):
@@ -61,8 +81,8 @@ def main():
             "%g deg (%s)" % (first_after["alpha_deg"], first_after["status"]) if first_after else "-",
             ustr or "-"))
         details.append("\n### %s %s (%s)\n" % (model, grid, run))
-        details.append("| alpha | CL | CD | CM | status | steady it. (drop) | CL min..max | CL rms | CD min..max | f (Hz) | St_c | St_h | drift CL/CD/CM | steps, inner/step, not inner-conv. | seconds |")
-        details.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+        details.append("| alpha | CL | CD | CM | status | steady it. (drop) | CL min..max | CL rms | CD min..max | f (Hz) | St_c | St_h | drift CL/CD/CM | steps, inner/step, not inner-conv. | seconds | CL/CD last %g c/U |" % LATE)
+        details.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
         for p in pts:
             u = p.get("unsteady")
             base = "| %g | %.4f | %.5f | %.4f | %s | %d (%.1e) |" % (
@@ -77,12 +97,14 @@ def main():
                     cl["min"], cl["max"], cl["rms"], cd["min"], cd["max"], u["frequency_hz"],
                     u["strouhal_chord"], u["strouhal_projected_height"], drift, u["steps"],
                     u["inner_iterations_mean"], u["steps_inner_not_converged"], p["seconds"])
+                lm = late_means(os.path.dirname(path), p["alpha_deg"])
+                base += " %.4f/%.4f (t %.0f-%.0f) |" % (lm[0], lm[1], lm[2] - LATE, lm[2]) if lm else " |"
             elif u:
-                base += " %s | | | | | | | %d, %.1f, %d | %.0f |" % (
+                base += " %s | | | | | | | %d, %.1f, %d | %.0f | |" % (
                     u["message"].replace("|", "/"), u["steps"], u["inner_iterations_mean"],
                     u["steps_inner_not_converged"], p["seconds"])
             else:
-                base += " | | | | | | | | %.0f |" % p["seconds"]
+                base += " | | | | | | | | %.0f | |" % p["seconds"]
             details.append(base)
     print("### Post-stall polars with the time-accurate fallback (NACA 0015, NATA condition)\n")
     print("Slope: least squares over the converged points in -4..6 deg. CLmax: largest converged CL.")
