@@ -1,12 +1,10 @@
 #include "lcokit/cfd/time_mean.h"
 
-#include <fftw3.h>
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <mutex>
 
 #include "lcokit/core/error.h"
 #include "lcokit/core/fftw_lock.h"
@@ -104,26 +102,15 @@ double DominantFrequency(const std::vector<double>& x, double dt) {
   if (std::sqrt(power / n) < 1e-12) return 0.0;
   int m = 1;
   while (m < 16 * n) m *= 2;
-  const int bins = m / 2 + 1;
-  double* in = fftw_alloc_real(m);
-  fftw_complex* out = fftw_alloc_complex(bins);
-  fftw_plan plan;
-  {
-    std::lock_guard<std::mutex> lock(FftwPlannerMutex());
-    plan = fftw_plan_dft_r2c_1d(m, in, out, FFTW_ESTIMATE);
-  }
+  RealForwardFft fft(m);
+  const int bins = fft.bins();
+  double* in = fft.input();
   for (int k = 0; k < m; ++k) {
     in[k] = k < n ? y[k] * (0.5 - 0.5 * std::cos(2.0 * M_PI * k / n)) : 0.0;
   }
-  fftw_execute(plan);
+  fft.Execute();
   std::vector<double> density(bins);
-  for (int k = 0; k < bins; ++k) density[k] = out[k][0] * out[k][0] + out[k][1] * out[k][1];
-  {
-    std::lock_guard<std::mutex> lock(FftwPlannerMutex());
-    fftw_destroy_plan(plan);
-  }
-  fftw_free(in);
-  fftw_free(out);
+  for (int k = 0; k < bins; ++k) density[k] = fft.Power(k);
   // Bin k is the frequency k / (m dt); at least two cycles in the window of n dt.
   const int lowest = std::max(1, static_cast<int>(std::ceil(2.0 * m / n)));
   int best = -1;

@@ -1,9 +1,6 @@
 #include "lcokit/march/psd.h"
 
-#include <fftw3.h>
-
 #include <cmath>
-#include <mutex>
 #include <stdexcept>
 
 #include "lcokit/core/fftw_lock.h"
@@ -32,14 +29,9 @@ Spectrum WelchPsd(const std::vector<double>& signal, double sample_rate_hz,
     window[i] = 0.5 - 0.5 * std::cos(2.0 * M_PI * i / m);  // Periodic Hann.
     window_power += window[i] * window[i];
   }
-  const int bins = m / 2 + 1;
-  double* in = fftw_alloc_real(m);
-  fftw_complex* out = fftw_alloc_complex(bins);
-  fftw_plan plan;
-  {
-    std::lock_guard<std::mutex> lock(FftwPlannerMutex());
-    plan = fftw_plan_dft_r2c_1d(m, in, out, FFTW_ESTIMATE);
-  }
+  RealForwardFft fft(m);
+  const int bins = fft.bins();
+  double* in = fft.input();
   Spectrum spectrum;
   spectrum.frequency_hz.resize(bins);
   spectrum.density.assign(bins, 0.0);
@@ -51,10 +43,8 @@ Spectrum WelchPsd(const std::vector<double>& signal, double sample_rate_hz,
       mean /= m;
     }
     for (int i = 0; i < m; ++i) in[i] = (signal[start + i] - mean) * window[i];
-    fftw_execute(plan);
-    for (int k = 0; k < bins; ++k) {
-      spectrum.density[k] += out[k][0] * out[k][0] + out[k][1] * out[k][1];
-    }
+    fft.Execute();
+    for (int k = 0; k < bins; ++k) spectrum.density[k] += fft.Power(k);
     ++spectrum.segments;
   }
   const double scale = 1.0 / (sample_rate_hz * window_power * spectrum.segments);
@@ -62,12 +52,6 @@ Spectrum WelchPsd(const std::vector<double>& signal, double sample_rate_hz,
     const bool edge = (k == 0) || (m % 2 == 0 && k == bins - 1);
     spectrum.density[k] *= scale * (edge ? 1.0 : 2.0);
   }
-  {
-    std::lock_guard<std::mutex> lock(FftwPlannerMutex());
-    fftw_destroy_plan(plan);
-  }
-  fftw_free(in);
-  fftw_free(out);
   return spectrum;
 }
 
