@@ -13,14 +13,14 @@ namespace {
 
 // The structure's mass matrix plus the aerodynamic added mass A, in the equations' sign: the
 // generalised aero force is B [L; M] with B = diag(-1, 1) (lift acts against positive-down h).
+// s = S(alpha), the structure's coupling term.
 template <typename T>
-void TotalMass(const structure::NataStructure& structure, const Eigen::Matrix2d& a, const T& alpha,
+void TotalMass(const structure::NataStructure& structure, const Eigen::Matrix2d& a, const T& s,
                T mass[4]) {
-  structure.MassMatrix(alpha, mass);
-  mass[0] += a(0, 0);
-  mass[1] += a(0, 1);
-  mass[2] -= a(1, 0);
-  mass[3] -= a(1, 1);
+  mass[0] = T(structure.parameters().total_mass) + a(0, 0);
+  mass[1] = s + a(0, 1);
+  mass[2] = s - a(1, 0);
+  mass[3] = T(structure.parameters().inertia_ea) - a(1, 1);
 }
 
 // Aero outputs (L0, M0, x') at the inputs z for double, or lifted through the model's exact
@@ -85,11 +85,12 @@ bool AeroelasticSystem::Eval(const T* y, const T& velocity, T* ydot, T* loads) c
   for (int i = 0; i < n; ++i) z[5 + i] = y[4 + i];
   if (!AeroOutputs(*aero_, z, out)) return false;
 
-  T mass[4];
+  T mass[4], s, ds;
+  structure_.CouplingWithDerivative(y[1], &s, &ds);
   const Eigen::Matrix2d a = aero_->AddedMass();
-  TotalMass(structure_, a, y[1], mass);
+  TotalMass(structure_, a, s, mass);
   T f[2];
-  structure_.InternalForces(y, y + 2, f);
+  structure_.InternalForces(y, y + 2, ds, f);
   f[0] -= out[0];
   f[1] += out[1];
   const T det = mass[0] * mass[3] - mass[1] * mass[2];
@@ -213,18 +214,18 @@ EvalStatus AeroelasticSystem::ClosedFormJacobianAtVelocity(const double* y, doub
   // Column of z for column c of [df/dy, df/dU]: states 0..3 -> 0..3, aero states -> 5.., U -> 4.
   auto zcol = [](int c, int nn) { return c < 4 ? c : (c == nn ? 4 : c + 1); };
 
-  double mass[4];
+  double mass[4], s, s1;  // S(alpha), dS/dalpha = dM_01/dalpha = dM_10/dalpha
+  structure_.CouplingWithDerivative(y[1], &s, &s1);
   const Eigen::Matrix2d a = aero_->AddedMass();
-  TotalMass(structure_, a, y[1], mass);
+  TotalMass(structure_, a, s, mass);
   double f[2], dfdq[2][2], dfdv[2][2];
-  structure_.InternalForcesWithJacobian(y, y + 2, f, dfdq, dfdv);
+  structure_.InternalForcesWithJacobian(y, y + 2, s, s1, f, dfdq, dfdv);
   f[0] -= loads.lift;
   f[1] += loads.moment;
   const double det = mass[0] * mass[3] - mass[1] * mass[2];
   if (!(det > 0.0)) return EvalStatus::kFatal;
   const double hddot = (mass[3] * f[0] - mass[1] * f[1]) / det;
   const double alphaddot = (mass[0] * f[1] - mass[2] * f[0]) / det;
-  const double s1 = structure_.CouplingDerivative(y[1]);  // dM_01/dalpha = dM_10/dalpha
 
   if (dfdy->rows() != n || dfdy->cols() != n) dfdy->resize(n, n);
   if (dfdu != nullptr && dfdu->size() != n) dfdu->resize(n);

@@ -143,10 +143,18 @@ void RestoringWithSlope(const std::vector<double>& c, double x, double* value, d
 
 void NataStructure::InternalForcesWithJacobian(const double q[2], const double v[2], double f[2],
                                                double dfdq[2][2], double dfdv[2][2]) const {
+  double s, ds;
+  CouplingWithDerivative(q[1], &s, &ds);
+  InternalForcesWithJacobian(q, v, s, ds, f, dfdq, dfdv);
+}
+
+void NataStructure::InternalForcesWithJacobian(const double q[2], const double v[2], double s,
+                                               double ds, double f[2], double dfdq[2][2],
+                                               double dfdv[2][2]) const {
   double kh, dkh, ka, dka;
   RestoringWithSlope(plunge_stiffness_, q[0], &kh, &dkh);
   RestoringWithSlope(pitch_stiffness_, q[1], &ka, &dka);
-  const double s1 = CouplingDerivative(q[1]), s2 = CouplingSecondDerivative(q[1]);
+  const double s1 = ds, s2 = structure_ == StructureVariant::kLinear ? 0.0 : -s;
   f[0] = -kh - s1 * v[1] * v[1];
   f[1] = -ka;
   dfdq[0][0] = -dkh;

@@ -111,6 +111,24 @@ class NataStructure {
     return -p_.wing_mass * p_.cg_offset * b * sin(alpha) - p_.cam_mass * p_.cam_offset * b * cos(alpha);
   }
 
+  // S(alpha) and dS/dalpha together from one sine and one cosine (the per-sample path of
+  // harmonic balance); the same values, bit for bit, as Coupling and CouplingDerivative.
+  template <typename T>
+  void CouplingWithDerivative(const T& alpha, T* s, T* ds) const {
+    using std::cos;
+    using std::sin;
+    if (structure_ == StructureVariant::kLinear) {
+      *s = T(p_.static_coupling());
+      *ds = T(0.0);
+      return;
+    }
+    const double b = p_.semichord;
+    const double w = p_.wing_mass * p_.cg_offset * b, k = p_.cam_mass * p_.cam_offset * b;
+    const T c = cos(alpha), sn = sin(alpha);
+    *s = w * c - k * sn;
+    *ds = -w * sn - k * c;
+  }
+
   // d^2 S / d alpha^2 (kg m): -S(alpha) for the nonlinear kinematics, 0 for the linear variant.
   double CouplingSecondDerivative(double alpha) const {
     return structure_ == StructureVariant::kLinear ? 0.0 : -Coupling(alpha);
@@ -147,8 +165,13 @@ class NataStructure {
   // q = (h, alpha), v = (h', alpha').
   template <typename T>
   void InternalForces(const T q[2], const T v[2], T f[2]) const {
+    InternalForces(q, v, CouplingDerivative(q[1]), f);
+  }
+  // The same with dS/dalpha at q[1] given (ds).
+  template <typename T>
+  void InternalForces(const T q[2], const T v[2], const T& ds, T f[2]) const {
     using std::tanh;
-    f[0] = -RestoringForce(q[0]) - CouplingDerivative(q[1]) * v[1] * v[1];
+    f[0] = -RestoringForce(q[0]) - ds * v[1] * v[1];
     f[1] = -RestoringMoment(q[1]);
     if (viscous_) {
       f[0] -= p_.plunge_damping * v[0];
@@ -166,6 +189,9 @@ class NataStructure {
   // dfdq[i][j] = d f_i / d q_j and dfdv[i][j] = d f_i / d v_j, units of f over those of q, v.
   void InternalForcesWithJacobian(const double q[2], const double v[2], double f[2],
                                   double dfdq[2][2], double dfdv[2][2]) const;
+  // The same with S and dS/dalpha at q[1] given (s, ds: CouplingWithDerivative).
+  void InternalForcesWithJacobian(const double q[2], const double v[2], double s, double ds,
+                                  double f[2], double dfdq[2][2], double dfdv[2][2]) const;
 
   // Kinetic energy T (J) and potential energy of the springs V (J).
   double KineticEnergy(double alpha, double hdot, double alphadot) const;
