@@ -626,10 +626,24 @@ void FlowSolver::SolveMeanFlowLines() {
   }
 }
 
-void FlowSolver::BuildLineUnits() {
+void FlowSolver::BuildLineUnits(bool trailing_edges_together) {
   // Lines along j; in the wake the two columns facing each other across the cut form one line
   // from the far field below, through the cut, to the far field above (the cut's coupling is the
   // strongest there: cells 1e-4 high and O(1) long).
+  //
+  // The two halves of the C see each other's latest values only between sweeps (a Jacobi
+  // coupling). By default they are the wake with the lower surface up to about mid-chord, and
+  // the rest: they meet in the middle of the lower surface and at the upper trailing edge, where
+  // the last airfoil column and the first upper wake column (cells ~2.5e-4 c wide and 2e-3 c
+  // high on the seed grid: their i-faces carry the strongest coupling there) are then coupled
+  // by Jacobi only. With `trailing_edges_together` the halves are instead the middle of the
+  // airfoil round the leading edge (i in [ni/2 - ni/4, ni/2 + ni/4)) and the rest (both
+  // trailing edges and the wake), so that they meet on the attached parts of both surfaces.
+  // Used for k-eps in dual time (StartUnsteady): on the 220 x 22 test grid with 200 airfoil
+  // cells, with the lagged u_tau, 0 instead of 7 of 20 forced-pitch steps at the inner cap
+  // (studies/cfd-validation/ke-unsteady.md, 2026-12-14). Not the default: it made the steady
+  // k-eps start on the seed grid worse (not converged in 3000 iterations, residual drop 2.4e-6,
+  // against converged in 1715), and it would change every other model's results.
   units_.clear();
   const int wake = grid_.wake_cells();
   column_part_.assign(ni_, 0);
@@ -649,6 +663,29 @@ void FlowSolver::BuildLineUnits() {
     part_units_[part].push_back(static_cast<int>(units_.size()));
     units_.push_back(std::move(line));
   }
+  const int lo = ni_ / 2 - ni_ / 4, hi = ni_ / 2 + ni_ / 4;
+  if (!trailing_edges_together || wake >= lo) return;
+  // Unit i (i < ni - wake) is column i, with its partner column for i < wake. Part 0 in sweep
+  // order: the upper surface towards the TE, the wake from the TE out, the lower surface from
+  // the TE; part 1 round the leading edge.
+  part_units_[0].clear();
+  part_units_[1].clear();
+  for (int i = hi; i < ni_ - wake; ++i) part_units_[0].push_back(i);
+  for (int i = wake - 1; i >= 0; --i) part_units_[0].push_back(i);
+  for (int i = wake; i < lo; ++i) part_units_[0].push_back(i);
+  for (int i = lo; i < hi; ++i) part_units_[1].push_back(i);
+  for (int i = 0; i < ni_ - wake; ++i) {
+    const int part = i >= lo && i < hi ? 1 : 0;
+    column_part_[i] = part;
+    if (i < wake) column_part_[grid_.WakeCellPartner(i)] = part;
+  }
+}
+
+void FlowSolver::UpdateFrictionVelocity() {
+  if (options_.model != TurbulenceModel::kKEpsilon) return;
+  // u_tau = sqrt(|tau_w|) of each wall face (nondimensional, rho = 1).
+  for (int i = grid_.trailing_edge_lower(); i < grid_.trailing_edge_upper(); ++i)
+    wall_friction_velocity_[i] = std::sqrt(WallViscousFlux(i).tail<2>().norm());
 }
 
 void FlowSolver::TurbulenceIteration(double cfl, std::array<double, 2>* residual) {
@@ -686,18 +723,25 @@ void FlowSolver::TurbulenceIteration(double cfl, std::array<double, 2>* residual
   // Measured after 1-5 (one thread): NACA 0012 Re 1e6 5 deg, 160 x 40: 333 iterations, CL
   // 0.5343, CD 0.01389 (SA 240, 0.5258, 0.01332). NATA (NACA 0015, Re 2.55e5, 300 x 40) and
   // NACA 0012 at Re 6e6: studies/cfd-validation/RESULTS.md, "k-epsilon".
-  // Unsteady (dual time), NOT fixed: on the seed grid the inner iterations stall (194 of 200
-  // forced-pitch steps at cfd.max_inner = 30). Measured (studies/cfd-validation/ke-unsteady.md):
-  // the residual left is at the upper trailing edge (cells (249-250, 8-15)); the physical time
-  // term does not help there (its cells are ~5e-7 in area, V/dtau at CFL 200 is ~10 times
-  // 3 V/(2 dt)); the mean flow alone (nu_t frozen) and the turbulence alone (mean flow frozen)
-  // each converge, together they do not. Part of the loop is non-local: u_tau of the upper TE
-  // face swings 3.8e-3 .. 8.9e-3 with a period of ~17 inner iterations, and f_mu ~ 0.0115 y+
-  // (0.03-0.3) of the cells above the TE follows it; holding u_tau within one step converges
-  // that step (21 iterations), holding it in every step does not, nor do under-relaxing it,
-  // extrapolating k and eps~ in time, or CFL 50, 20, 5. Coarse grids with few airfoil cells
-  // (128 x 28, 88) do not show it. Also seen: the upper wake cells behind the TE take the lower
-  // TE face as nearest wall (equal distances to the shared TE node, BuildGeometry's strict <).
+  // Unsteady (dual time). Until 2026-12-14 the inner iterations stalled on the seed grid (194 of
+  // 200 forced-pitch steps at cfd.max_inner = 30; studies/cfd-validation/ke-unsteady.md): the
+  // residual left was at the upper trailing edge, cells (249-250, 8-15), where the physical time
+  // term does not help (cells ~5e-7 in area, V/dtau at CFL 200 ~10 times 3 V/(2 dt)); the mean
+  // flow alone and the turbulence alone each converged, together they did not. Two causes, two
+  // changes (k-eps in dual time only; steady iterations and the other models unchanged):
+  //  a. The non-local loop through u_tau: Chien's f_mu ~ 0.0115 y+ (0.03-0.3) of the cells above
+  //     the TE follows u_tau of the TE faces, whose wall shear follows their nu_t; u_tau of the
+  //     upper TE face swung 3.8e-3 .. 8.9e-3 within a step, and on the 220 x 22 test grid some
+  //     steps did not converge in 300 inner iterations. Under-relaxing u_tau or nu_t, more
+  //     turbulence sweeps per iteration, a smaller turbulence CFL, CFL 5-1000: no help. Now u_tau
+  //     is that of the converged last time level W^n for the whole step (MoveGrid): lagged by
+  //     one step, an O(dt) change of the time discretisation of the damping functions only,
+  //     none in a steady flow. (Extrapolated to 2 u^n - u^(n-1): worse, 2 of 20 at the cap.)
+  //  b. The two halves of the line sweeps met at the upper TE (BuildLineUnits): the columns on
+  //     either side of the TE's i-face, its strongest coupling, saw each other only between
+  //     sweeps. In dual time both TEs are now in one half.
+  // Test grid (tests/cfd/unsteady_test.cc, 20 steps): 14 of 20 steps at the cap before; a alone
+  // 7, b alone 8, both 0 (mean 16.1 inner iterations, with nu_t refreshed at the step's start).
   residual->fill(0.0);
   const int nt = TurbulenceVariableCount(options_.model);
   if (nt == 0) return;
@@ -709,11 +753,9 @@ void FlowSolver::TurbulenceIteration(double cfl, std::array<double, 2>* residual
   std::vector<double> res(ni_ * nj_), diag(ni_ * nj_), aw(ni_ * nj_), ae(ni_ * nj_), as(ni_ * nj_),
       an(ni_ * nj_);
   std::vector<TurbulencePoint> points(ni_ * nj_);
-  if (options_.model == TurbulenceModel::kKEpsilon) {
-    // u_tau = sqrt(|tau_w|) of each wall face (nondimensional, rho = 1).
-    for (int i = grid_.trailing_edge_lower(); i < grid_.trailing_edge_upper(); ++i)
-      wall_friction_velocity_[i] = std::sqrt(WallViscousFlux(i).tail<2>().norm());
-  }
+  // k-eps: u_tau of the current mean flow; in dual time it is that of the last time level,
+  // set once per step by MoveGrid (see the history above).
+  if (!unsteady_) UpdateFrictionVelocity();
 #pragma omp parallel for num_threads(options_.threads) schedule(static)
   for (int j = 0; j < nj_; ++j)
     for (int i = 0; i < ni_; ++i) {

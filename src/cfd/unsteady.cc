@@ -42,6 +42,10 @@ void FlowSolver::StartUnsteady(const DualTimeOptions& options) {
   volume_n_ = volume_;
   swept_previous_ = SweptAreas{};
   step_open_ = false;
+  if (options_.model == TurbulenceModel::kKEpsilon) {
+    BuildLineUnits(/*trailing_edges_together=*/true);
+    UpdateFrictionVelocity();
+  }
 }
 
 void FlowSolver::AddMeanFlowTimeTerms() {
@@ -69,6 +73,9 @@ void FlowSolver::MoveGrid(const StructuredGrid& next, const SectionMotion& motio
   LCOKIT_CHECK_MSG(unsteady_, "FlowSolver::MoveGrid before StartUnsteady");
   LCOKIT_CHECK_MSG(next.ni() == ni_ && next.nj() == nj_, "FlowSolver::Step: different grid");
   // Shift the time levels: the current state is the converged level n.
+  // k-eps: the friction velocity of Chien's damping functions for the whole step is that of
+  // level n (lagged by one step; see FlowSolver::TurbulenceIteration).
+  UpdateFrictionVelocity();
   bdf2_ = step_ >= 1;
   if (bdf2_) {
     w_nm1_ = w_n_;
@@ -88,6 +95,12 @@ void FlowSolver::MoveGrid(const StructuredGrid& next, const SectionMotion& motio
   ++step_;
   time_ += dual_.dt;
   PlaceNewLevel(next, motion, pivot);
+  // k-eps: the eddy viscosity of the step's start (new u_tau, new grid, the start state), so
+  // that the first inner residual is that of the start and a resumed run continues bit for bit.
+  if (options_.model == TurbulenceModel::kKEpsilon) {
+    FillGhosts();
+    UpdateEddyViscosity();
+  }
 }
 
 void FlowSolver::RetargetGrid(const StructuredGrid& next, const SectionMotion& motion,
@@ -256,7 +269,10 @@ void FlowSolver::LoadState(std::istream& is, const std::string& where) {
   step_ = step;
   UpdateMetrics();
   BuildNodeStencils();
+  if (unsteady_ && options_.model == TurbulenceModel::kKEpsilon)
+    BuildLineUnits(/*trailing_edges_together=*/true);
   FillGhosts();
+  UpdateFrictionVelocity();
   UpdateEddyViscosity();
 }
 

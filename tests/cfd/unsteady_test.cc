@@ -5,6 +5,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <sstream>
 #include <vector>
 
 #include "lcokit/cfd/motion.h"
@@ -89,7 +90,9 @@ TEST(SectionFlow, ASteadyFlowAtRestStaysSteadyAndAMovingSectionLoadsFollowTheMot
 // NACA 0015 at the NATA Reynolds number from a started (not converged) steady flow, 1 deg at
 // k = 0.1, 100 steps per cycle (dt = 0.314 c/U), the CLI's cfd.max_inner = 30 and inner drop 1e-1.
 // Returns the steps that stopped at the cap. Measured 2026-12-13: SA 0 of 20, mean 10.9 inner
-// iterations (5.5 s); k-eps 14 of 20, mean 27.2 (20 s).
+// iterations (5.5 s); k-eps 14 of 20, mean 27.2 (20 s). 2026-12-14, with k-eps's friction
+// velocity lagged by one step and both trailing edges in one half of the line sweeps (FlowSolver::
+// StartUnsteady; studies/cfd-validation/ke-unsteady.md): k-eps 0 of 20, mean 16.1 (6-10 s).
 int StepsAtTheInnerCap(TurbulenceModel model, double* mean_inner) {
   const StructuredGrid grid = testing::TestCGrid("0015", 220, 22, 200, 1e-4);
   SolverOptions o;
@@ -130,15 +133,57 @@ TEST(DualTime, SaInnerIterationsConvergeInAForcedPitch) {
   EXPECT_LE(at_cap, 1);
 }
 
-// Disabled: fails, the unsteady k-eps problem is not fixed (studies/cfd-validation/
-// ke-unsteady.md: the inner iterations stall at the upper trailing edge). Run it with
-// --gtest_also_run_disabled_tests; enable it with the fix.
-TEST(DualTime, DISABLED_KEpsilonInnerIterationsConvergeInAForcedPitch) {
+// Failed before 2026-12-14 (14 of 20 at the cap: the inner iterations stalled at the upper
+// trailing edge, studies/cfd-validation/ke-unsteady.md).
+TEST(DualTime, KEpsilonInnerIterationsConvergeInAForcedPitch) {
   double mean = 0.0;
   const int at_cap = StepsAtTheInnerCap(TurbulenceModel::kKEpsilon, &mean);
   std::printf("k-eps: %d of 20 steps at the cap, mean %.1f inner iterations\n", at_cap, mean);
   EXPECT_LE(at_cap, 1);
   EXPECT_LT(mean, 20.0);
+}
+
+// A k-eps run resumed from a checkpoint continues bit for bit (the friction velocity, which the
+// checkpoint does not hold, is that of the time level the next step starts from; before
+// 2026-12-14 LoadState left it at zero, i.e. nu_t = 0 near the wall, in the first inner iteration).
+TEST(DualTime, KEpsilonRunResumedFromACheckpointContinuesBitForBit) {
+  const StructuredGrid grid = testing::TestCGrid("0015", 96, 20, 64, 2e-4);
+  SolverOptions o;
+  o.model = TurbulenceModel::kKEpsilon;
+  o.max_iterations = 60;
+  FlowConditions fc;
+  fc.reynolds = 2.554e5;
+  const Eigen::Vector2d pivot(0.3, 0.0);
+  FlowSolver a(grid, 1.0, fc, o);
+  a.SolveSteady();
+  const GridDeformation deformation(a.grid(), pivot);
+  DualTimeOptions d;
+  d.dt = 0.3;
+  d.max_inner = 4;
+  auto motion = [&](int n) {
+    SectionMotion m;
+    m.alpha = 0.02 * std::sin(0.2 * n * d.dt);
+    m.alpha_dot = 0.02 * 0.2 * std::cos(0.2 * n * d.dt);
+    return m;
+  };
+  a.StartUnsteady(d);
+  for (int n = 1; n <= 2; ++n) a.Step(deformation.Deform(motion(n)), motion(n), pivot);
+  std::stringstream checkpoint;
+  a.SaveState(checkpoint);
+  FlowSolver b(grid, 1.0, fc, o);
+  b.StartUnsteady(d);
+  b.LoadState(checkpoint, "checkpoint");
+  for (int n = 3; n <= 4; ++n) {
+    const PhysicalStepRecord ra = a.Step(deformation.Deform(motion(n)), motion(n), pivot);
+    const PhysicalStepRecord rb = b.Step(deformation.Deform(motion(n)), motion(n), pivot);
+    EXPECT_EQ(ra.loads.cl, rb.loads.cl) << "step " << n;
+    EXPECT_EQ(ra.inner_drop, rb.inner_drop) << "step " << n;
+  }
+  int differ = 0;
+  for (int j = 0; j < a.nj(); ++j)
+    for (int i = 0; i < a.ni(); ++i)
+      if (a.State(i, j) != b.State(i, j) || a.Turbulence(i, j) != b.Turbulence(i, j)) ++differ;
+  EXPECT_EQ(differ, 0);
 }
 
 }  // namespace

@@ -277,7 +277,11 @@ class FlowSolver {
   double TimeCoefficient() const;  // d(V W)/dt = (a0 V W - (V W)^n ...) / dt: a0 / dt.
   void BuildGeometry();
   void UpdateMetrics();
-  void BuildLineUnits();
+  // `trailing_edges_together`: both trailing edges (and the wake) in the same half of the C
+  // (k-eps in dual time, see the definition); otherwise the halves meet at the upper TE.
+  void BuildLineUnits(bool trailing_edges_together = false);
+  // k-eps: u_tau = sqrt(|tau_w|) of every wall face from the current mean flow.
+  void UpdateFrictionVelocity();
   void BuildNodeStencils();
   void FillGhosts();
   Eigen::Vector3d NodeState(int i, int j) const;
@@ -321,7 +325,9 @@ class FlowSolver {
   std::vector<NodeStencil> nodes_;  // (ni+1) x (nj+1), i + (ni+1) j.
   Eigen::MatrixXd wall_distance_;   // ni x nj.
   std::vector<int> nearest_wall_;   // Wall face (i of the j = 0 row) nearest each cell (k-eps).
-  std::vector<double> wall_friction_velocity_;  // u_tau per wall face (k-eps only).
+  // u_tau per wall face (k-eps only): of the current mean flow in steady iterations, of the last
+  // physical time level (W^n) in dual time (see TurbulenceIteration).
+  std::vector<double> wall_friction_velocity_;
 
   // State (padded).
   std::vector<Eigen::Vector3d> w_, dw_, res_;
