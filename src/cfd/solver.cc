@@ -997,36 +997,15 @@ SteadySummary FlowSolver::SolveSteady(const std::function<void(const IterationRe
       for (int e = 0; e < 3; ++e) reference[e] = std::max(reference[e], rec.residual[e]);
     if (it == 1) first_total = total;
     // Divergence: NaN anywhere, or blow-up.
-    bool finite = std::isfinite(total) && std::isfinite(rec.cl);
+    const bool finite = std::isfinite(total) && std::isfinite(rec.cl);
     int bad_i = -1, bad_j = -1;
-    for (int j = 0; j < nj_ && bad_i < 0; ++j)
-      for (int i = 0; i < ni_; ++i)
-        if (!Finite(w_[P(i, j)]) || !std::isfinite(t_[P(i, j)][0]) ||
-            !std::isfinite(t_[P(i, j)][1])) {
-          bad_i = i;
-          bad_j = j;
-          break;
-        }
-    if (!finite || bad_i >= 0 || total > o.divergence_factor * std::max(first_total, 1e-300)) {
+    const bool bad_state = WorstCell(&bad_i, &bad_j);
+    if (!finite || bad_state || total > o.divergence_factor * std::max(first_total, 1e-300)) {
       s.status = SteadySummary::Status::kDiverged;
-      if (bad_i < 0) {  // Report the cell with the largest residual.
-        double worst = -1.0;
-        for (int j = 0; j < nj_; ++j)
-          for (int i = 0; i < ni_; ++i) {
-            const double v = res_[P(i, j)].norm() / volume_[P(i, j)];
-            if (!(v <= worst)) {
-              worst = v;
-              bad_i = i;
-              bad_j = j;
-              if (!std::isfinite(v)) break;
-            }
-          }
-      }
       const Eigen::Vector2d x = centre_[P(bad_i, bad_j)];
       s.message = fmt::format(
           "diverged at iteration {} ({}): cell ({}, {}) at x/c = {:.4f}, y/c = {:.4f}", it,
-          finite && bad_i >= 0 && Finite(w_[P(bad_i, bad_j)]) ? "residual blow-up" : "NaN/Inf",
-          bad_i, bad_j, x.x(), x.y());
+          finite && !bad_state ? "residual blow-up" : "NaN/Inf", bad_i, bad_j, x.x(), x.y());
       break;
     }
     // CFL control: back off when the residual jumps, recover slowly.
@@ -1074,6 +1053,7 @@ SteadySummary FlowSolver::SolveSteady(const std::function<void(const IterationRe
       break;
     }
   }
+  steady_reference_ = reference;
   if (s.status == SteadySummary::Status::kNoConvergence)
     s.message = fmt::format(
         "not converged in {} iterations: residual drop {:.2e} (wanted {:.1e}){}", s.iterations,
@@ -1083,6 +1063,30 @@ SteadySummary FlowSolver::SolveSteady(const std::function<void(const IterationRe
   s.loads = ComputeLoads();
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return s;
+}
+
+bool FlowSolver::WorstCell(int* bad_i, int* bad_j) const {
+  for (int j = 0; j < nj_; ++j)
+    for (int i = 0; i < ni_; ++i)
+      if (!Finite(w_[P(i, j)]) || !std::isfinite(t_[P(i, j)][0]) ||
+          !std::isfinite(t_[P(i, j)][1])) {
+        *bad_i = i;
+        *bad_j = j;
+        return true;
+      }
+  double worst = -1.0;
+  *bad_i = *bad_j = 0;
+  for (int j = 0; j < nj_; ++j)
+    for (int i = 0; i < ni_; ++i) {
+      const double v = res_[P(i, j)].norm() / volume_[P(i, j)];
+      if (!(v <= worst)) {
+        worst = v;
+        *bad_i = i;
+        *bad_j = j;
+        if (!std::isfinite(v)) return false;
+      }
+    }
+  return false;
 }
 
 Loads FlowSolver::ComputeLoads(const Eigen::Vector2d& reference) const {

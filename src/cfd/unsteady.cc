@@ -23,6 +23,8 @@ void DualTimeOptions::Validate() const {
     throw InputError("cfd.linear_sweeps", fmt::format("{} is not in 1..50", linear_sweeps));
   if (!(inner_drop > 0.0 && inner_drop < 1.0))
     throw InputError("cfd.inner_drop", fmt::format("{} is not in (0, 1)", inner_drop));
+  if (!(inner_floor >= 0.0) || !std::isfinite(inner_floor))
+    throw InputError("cfd.inner_floor", fmt::format("{} is not a number >= 0", inner_floor));
 }
 
 double FlowSolver::TimeCoefficient() const {
@@ -42,6 +44,7 @@ void FlowSolver::StartUnsteady(const DualTimeOptions& options) {
   volume_n_ = volume_;
   swept_previous_ = SweptAreas{};
   step_open_ = false;
+  last_step_converged_ = true;
   if (options_.model == TurbulenceModel::kKEpsilon) {
     BuildLineUnits(/*trailing_edges_together=*/true);
     UpdateFrictionVelocity();
@@ -85,7 +88,7 @@ void FlowSolver::MoveGrid(const StructuredGrid& next, const SectionMotion& motio
   w_n_ = w_;
   t_n_ = t_;
   volume_n_ = volume_;
-  if (bdf2_ && dual_.extrapolate) {
+  if (bdf2_ && dual_.extrapolate && last_step_converged_) {
     // Start the inner iterations from the linear extrapolation of the mean flow in time.
     for (size_t c = 0; c < w_.size(); ++c) w_[c] = 2.0 * w_n_[c] - w_nm1_[c];
   }
@@ -149,37 +152,58 @@ PhysicalStepRecord FlowSolver::IterateStep() {
   rec.step = step_;
   rec.time = time_;
   std::array<double, 3> first{};
+  double first_total = 0.0;
   const int steady_sweeps = options_.linear_sweeps;
   options_.linear_sweeps = std::max(steady_sweeps, dual_.linear_sweeps);
   for (int it = 1; it <= dual_.max_inner; ++it) {
     const IterationRecord r = Iterate(options_.cfl_max);
     rec.inner_iterations = it;
     const double total = r.residual[0] + r.residual[1] + r.residual[2];
-    if (!std::isfinite(total) || !std::isfinite(r.cl)) {
+    if (it == 1) {
+      first = r.residual;
+      first_total = total;
+    }
+    // Divergence: NaN/Inf, or a blow-up of the residual within the step (as SolveSteady's).
+    // res_ is still the residual the record's RMS values were taken of.
+    const bool finite = std::isfinite(total) && std::isfinite(r.cl);
+    int bad_i = 0, bad_j = 0;
+    const bool bad_state = WorstCell(&bad_i, &bad_j);
+    if (!finite || bad_state ||
+        total > options_.divergence_factor * std::max(first_total, 1e-300)) {
+      const Eigen::Vector2d x = centre_[P(bad_i, bad_j)];
       rec.diverged = true;
       rec.message = fmt::format(
-          "diverged at physical step {} (t = {:.6g}), inner iteration {}: "
-          "NaN/Inf in the residual or the loads",
-          rec.step, rec.time, it);
+          "diverged at physical step {} (t = {:.6g}), inner iteration {} ({}): cell ({}, {}) "
+          "at x/c = {:.4f}, y/c = {:.4f}",
+          rec.step, rec.time, it,
+          finite && !bad_state ? fmt::format("residual {:.3g} times the step's first",
+                                             total / std::max(first_total, 1e-300))
+                               : "NaN/Inf",
+          bad_i, bad_j, x.x(), x.y());
       break;
     }
-    if (it == 1) first = r.residual;
     double drop = 0.0;
-    for (int e = 0; e < 3; ++e) drop = std::max(drop, r.residual[e] / std::max(first[e], 1e-300));
+    bool below_floor = dual_.inner_floor > 0.0 && steady_reference_[0] > 0.0;
+    for (int e = 0; e < 3; ++e) {
+      drop = std::max(drop, r.residual[e] / std::max(first[e], 1e-300));
+      below_floor = below_floor && r.residual[e] < dual_.inner_floor * options_.residual_drop *
+                                                       steady_reference_[e];
+    }
     rec.inner_drop = drop;
-    if (it >= dual_.min_inner && (drop < dual_.inner_drop || total < 1e-13)) {
+    if (it >= dual_.min_inner && (drop < dual_.inner_drop || total < 1e-13 || below_floor)) {
       rec.inner_converged = true;
       break;
     }
   }
   options_.linear_sweeps = steady_sweeps;
+  last_step_converged_ = rec.inner_converged;
   rec.loads = ComputeLoads();
   return rec;
 }
 
 namespace {
 
-constexpr char kMagic[8] = {'L', 'C', 'O', 'C', 'F', 'D', '0', '1'};
+constexpr char kMagic[8] = {'L', 'C', 'O', 'C', 'F', 'D', '0', '2'};
 
 using checkpoint::Get;
 using checkpoint::GetVector;
@@ -199,6 +223,8 @@ void FlowSolver::SaveState(std::ostream& os) const {
   Put(os, time_);
   Put(os, dual_.dt);
   Put(os, circulation_);
+  Put<std::int32_t>(os, last_step_converged_ ? 1 : 0);
+  PutVector(os, std::vector<double>(steady_reference_.begin(), steady_reference_.end()));
   const std::vector<double> xs(grid_.xs().data(), grid_.xs().data() + grid_.xs().size());
   const std::vector<double> ys(grid_.ys().data(), grid_.ys().data() + grid_.ys().size());
   PutVector(os, xs);
@@ -237,6 +263,12 @@ void FlowSolver::LoadState(std::istream& is, const std::string& where) {
   Get(is, &time_, where);
   Get(is, &dual_.dt, where);
   Get(is, &circulation_, where);
+  std::int32_t last_converged = 1;
+  Get(is, &last_converged, where);
+  std::vector<double> reference;
+  GetVector(is, &reference, where);
+  if (reference.size() != steady_reference_.size())
+    throw InputError(where, "checkpoint has a bad steady reference residual");
   std::vector<double> xs, ys;
   GetVector(is, &xs, where);
   GetVector(is, &ys, where);
@@ -265,6 +297,8 @@ void FlowSolver::LoadState(std::istream& is, const std::string& where) {
     throw InputError(where, "checkpoint arrays have the wrong size");
   unsteady_ = unsteady != 0;
   bdf2_ = bdf2 != 0;
+  last_step_converged_ = last_converged != 0;
+  std::copy(reference.begin(), reference.end(), steady_reference_.begin());
   step_open_ = false;
   step_ = step;
   UpdateMetrics();

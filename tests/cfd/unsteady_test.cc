@@ -6,6 +6,7 @@
 #include <complex>
 #include <cstdio>
 #include <sstream>
+#include <string>
 #include <vector>
 
 #include "lcokit/cfd/motion.h"
@@ -184,6 +185,94 @@ TEST(DualTime, KEpsilonRunResumedFromACheckpointContinuesBitForBit) {
     for (int i = 0; i < a.ni(); ++i)
       if (a.State(i, j) != b.State(i, j) || a.Turbulence(i, j) != b.Turbulence(i, j)) ++differ;
   EXPECT_EQ(differ, 0);
+}
+
+// Shared by the robustness tests below: NACA 0012 in Euler flow at 2 deg, converged, at rest.
+FlowSolver ConvergedEulerSolver(const SolverOptions& extra = SolverOptions{}) {
+  SolverOptions o = extra;
+  o.model = TurbulenceModel::kEuler;
+  FlowConditions fc;
+  fc.alpha_deg = 2.0;
+  FlowSolver solver(testing::TestCGrid("0012", 96, 24, 64, 2e-3), 1.0, fc, o);
+  EXPECT_EQ(solver.SolveSteady().status, SteadySummary::Status::kConverged);
+  return solver;
+}
+
+SectionMotion PitchAt(double t) {
+  SectionMotion m;
+  m.alpha = 0.05 * std::sin(0.5 * t);
+  m.alpha_dot = 0.05 * 0.5 * std::cos(0.5 * t);
+  return m;
+}
+
+// RESULTS.md, "Solver problems found", 9: the extrapolated start 2 W^n - W^(n-1) after a step whose
+// inner iterations did not converge blew up a separated SA run. It is used only after a step
+// that converged.
+TEST(DualTime, ExtrapolatedStartOnlyAfterAStepThatConverged) {
+  const Eigen::Vector2d pivot(0.25, 0.0);
+  for (int max_inner : {1, 50}) {
+    FlowSolver solver = ConvergedEulerSolver();
+    const GridDeformation deformation(solver.grid(), pivot);
+    DualTimeOptions d;
+    d.dt = 0.2;
+    d.min_inner = 1;
+    d.max_inner = max_inner;  // 1: the step cannot converge (drop 1 after one iteration).
+    solver.StartUnsteady(d);
+    const PhysicalStepRecord r = solver.Step(deformation.Deform(PitchAt(d.dt)), PitchAt(d.dt), pivot);
+    EXPECT_EQ(r.inner_converged, max_inner > 1);
+    const Eigen::Vector3d before = solver.State(40, 3);
+    solver.MoveGrid(deformation.Deform(PitchAt(2 * d.dt)), PitchAt(2 * d.dt), pivot);
+    if (max_inner == 1)
+      EXPECT_EQ(solver.State(40, 3), before) << "extrapolated after an unconverged step";
+    else
+      EXPECT_NE(solver.State(40, 3), before) << "not extrapolated after a converged step";
+  }
+}
+
+// RESULTS.md, 10: a flow steady in time has its first inner residual at the steady solver's
+// convergence level already; the relative inner drop alone made every step cost max_inner. The
+// absolute floor (DualTimeOptions::inner_floor = 1: the steady solver's converged level) ends
+// such steps at min_inner (without it: 7-10 inner iterations here).
+TEST(DualTime, AFlowSteadyInTimeMeetsTheInnerConvergenceAtOnceWithTheFloor) {
+  FlowSolver solver = ConvergedEulerSolver();
+  const Eigen::Vector2d pivot(0.25, 0.0);
+  const GridDeformation deformation(solver.grid(), pivot);
+  DualTimeOptions d;
+  d.dt = 0.2;
+  d.max_inner = 40;
+  d.inner_floor = 1.0;
+  solver.StartUnsteady(d);
+  const double cl0 = solver.ComputeLoads().cl;
+  for (int n = 1; n <= 3; ++n) {
+    const PhysicalStepRecord r = solver.Step(deformation.Deform(SectionMotion{}), SectionMotion{}, pivot);
+    std::printf("step %d: %d inner iterations, drop %.3g, CL %.8f\n", n, r.inner_iterations,
+                r.inner_drop, r.loads.cl);
+    EXPECT_TRUE(r.inner_converged) << n;
+    EXPECT_EQ(r.inner_iterations, d.min_inner) << n;
+    EXPECT_NEAR(r.loads.cl, cl0, 1e-6) << n;
+  }
+}
+
+// RESULTS.md, 11: a blow-up inside a step was only caught as NaN. The step's residual above
+// divergence_factor times its first is reported as a divergence with the step, the inner
+// iteration and the cell (here with a factor that a sudden 3-deg pitch step exceeds at once).
+TEST(DualTime, ABlowUpWithinAStepIsReportedWithStepIterationAndCell) {
+  SolverOptions o;
+  o.divergence_factor = 1.01;
+  FlowSolver solver = ConvergedEulerSolver(o);
+  const Eigen::Vector2d pivot(0.25, 0.0);
+  const GridDeformation deformation(solver.grid(), pivot);
+  DualTimeOptions d;
+  d.dt = 0.2;
+  solver.StartUnsteady(d);
+  SectionMotion m;
+  m.alpha = 0.05;
+  const PhysicalStepRecord r = solver.Step(deformation.Deform(m), m, pivot);
+  std::printf("%s\n", r.message.c_str());
+  EXPECT_TRUE(r.diverged);
+  EXPECT_NE(r.message.find("physical step 1"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("inner iteration"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("cell ("), std::string::npos) << r.message;
 }
 
 }  // namespace

@@ -151,10 +151,22 @@ struct DualTimeOptions {
   // grid within 0.01 %), at 4-10 inner iterations instead of 8-22 for 1e-2
   // (studies/cfd-validation/unsteady).
   double inner_drop = 1e-1;
+  // Absolute floor (off at 0): a step is also converged when every mean-flow RMS residual is
+  // below inner_floor times what the steady solver calls converged, SolverOptions::residual_drop
+  // times the steady reference residual of the last SolveSteady (the largest of its first 5
+  // iterations, per equation; kept in checkpoints; no floor without a SolveSteady). With 1 a flow
+  // steady in time, whose first inner residual is already at that level, ends its steps at
+  // min_inner instead of spending up to max_inner on a tenfold drop of it. Off by default: the
+  // unsteady residuals of ordinary steps reach that level too (seed-grid SA forced pitch: one
+  // step of 200 ended an iteration earlier, CL changed by 1.5e-5 relative), so it changes results.
+  double inner_floor = 0.0;
   // Line Gauss-Seidel sweeps per inner iteration (at least the steady options'): 4 converge the
   // inner iterations twice as fast per iteration as 2 for 1.4 times the cost (SA, seed grid).
   int linear_sweeps = 4;
-  // Start each step's inner iterations from 2 W^n - W^{n-1} (mean flow) instead of W^n.
+  // Start each step's inner iterations from 2 W^n - W^{n-1} (mean flow) instead of W^n, if the
+  // step before converged its inner iterations (after one that did not, from W^n: the
+  // extrapolation of an unconverged level blew up a separated SA run at 16 deg,
+  // studies/cfd-validation/RESULTS.md).
   bool extrapolate = true;
   void Validate() const;  // InputError naming the field (as "cfd.<field>").
 };
@@ -166,7 +178,10 @@ struct PhysicalStepRecord {
   bool inner_converged = false;
   double inner_drop = 0.0;  // Reached: max over equations of last / first inner residual.
   bool diverged = false;
-  std::string message;  // For a divergence: where (step, inner iteration, cell).
+  // For a divergence (NaN/Inf, or the sum of the mean-flow RMS residuals above
+  // SolverOptions::divergence_factor times its value at the step's first inner iteration):
+  // where (step, inner iteration, cell).
+  std::string message;
   Loads loads;
 };
 
@@ -303,6 +318,9 @@ class FlowSolver {
   void ComputeTimeSteps(double cfl);
   void SolveMeanFlowLines();
   void TurbulenceIteration(double cfl, std::array<double, 2>* residual);
+  // A cell with a non-finite state, else the one with the largest |R| / V (res_ as assembled);
+  // returns whether the state there is non-finite.
+  bool WorstCell(int* i, int* j) const;
   void ComputeCellGradients();
 
   StructuredGrid grid_;  // Scaled to chord 1.
@@ -353,6 +371,8 @@ class FlowSolver {
   SweptAreas swept_before_;    // Of the step before it (the BDF2 combination).
   StructuredGrid grid_n_;      // Level n's grid while a step is open.
   bool step_open_ = false;     // MoveGrid has opened a step (RetargetGrid may follow).
+  bool last_step_converged_ = true;  // The last IterateStep converged (extrapolate the next).
+  std::array<double, 3> steady_reference_{};  // Of the last SolveSteady (the inner floor).
   void PlaceNewLevel(const StructuredGrid& next, const SectionMotion& motion,
                      const Eigen::Vector2d& pivot);
   // Line units of the implicit solves, the half of the C (thread) of each, and each column's half.
