@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <utility>
 
 #include "lcokit/core/error.h"
 
@@ -250,6 +252,108 @@ double Sweep(StructuredGrid& g, const Eigen::MatrixXd& phi, const Eigen::MatrixX
   return worst;
 }
 
+// Cells of g whose area is not positive (or not finite), as (i, j).
+std::vector<std::pair<int, int>> FoldedCells(const StructuredGrid& g) {
+  std::vector<std::pair<int, int>> folded;
+  for (int i = 0; i < g.ni(); ++i) {
+    for (int j = 0; j < g.nj(); ++j) {
+      if (!(g.CellArea(i, j) > 0.0)) folded.emplace_back(i, j);
+    }
+  }
+  return folded;
+}
+
+double MinArea(const StructuredGrid& g) {
+  double a = 1e300;
+  for (int i = 0; i < g.ni(); ++i) {
+    for (int j = 0; j < g.nj(); ++j) {
+      const double c = g.CellArea(i, j);
+      a = std::isfinite(c) ? std::min(a, c) : c;
+      if (!std::isfinite(a)) return a;
+    }
+  }
+  return a;
+}
+
+// Fold repair (step 5 of grid.h). `g` is the smoothed grid with folded cells. The interior
+// nodes within `radius` index steps (Chebyshev distance in (i, j)) of a node of a folded cell,
+// except the first line off the wall (j = 1: the wall spacing stays exact), are relaxed by
+// point-Jacobi iterations of the same elliptic equations (same control functions) without the
+// wall-normal blend, the nodes outside the patch held fixed, until the update is below
+// `tolerance` relative to the local j-spacing (at most 5000 iterations). Radius 2, 4, 8, ... up
+// to 32; the first that leaves every cell of the grid positive is kept. Returns that radius and
+// the number of nodes in the patch, or radius 0 (g unchanged) if none does. Jacobi (not
+// Gauss-Seidel) so that the order of the nodes does not matter: a mirror-symmetric grid stays
+// mirror-symmetric.
+std::pair<int, int> RepairFolds(StructuredGrid& g, const Eigen::MatrixXd& phi, const Eigen::MatrixXd& psi,
+                                const std::vector<std::pair<int, int>>& folded, double tolerance) {
+  const int ni = g.ni(), nj = g.nj();
+  // Chebyshev distance of every node to the folded cells' nodes: multi-source breadth-first
+  // search over the 8 neighbours.
+  const int unset = std::numeric_limits<int>::max();
+  std::vector<int> dist((ni + 1) * (nj + 1), unset);
+  auto at = [ni](int i, int j) { return j * (ni + 1) + i; };
+  std::vector<std::pair<int, int>> front, next;
+  for (const auto& [i, j] : folded) {
+    for (int di = 0; di <= 1; ++di) {
+      for (int dj = 0; dj <= 1; ++dj) {
+        if (dist[at(i + di, j + dj)] == unset) {
+          dist[at(i + di, j + dj)] = 0;
+          front.emplace_back(i + di, j + dj);
+        }
+      }
+    }
+  }
+  for (int d = 1; !front.empty(); ++d) {
+    next.clear();
+    for (const auto& [i, j] : front) {
+      for (int di = -1; di <= 1; ++di) {
+        for (int dj = -1; dj <= 1; ++dj) {
+          const int a = i + di, b = j + dj;
+          if (a < 0 || a > ni || b < 0 || b > nj || dist[at(a, b)] != unset) continue;
+          dist[at(a, b)] = d;
+          next.emplace_back(a, b);
+        }
+      }
+    }
+    front.swap(next);
+  }
+  const StructuredGrid smoothed = g;
+  for (int radius = 2; radius <= 32; radius *= 2) {
+    g = smoothed;
+    std::vector<std::pair<int, int>> patch;
+    for (int i = 1; i < ni; ++i) {
+      for (int j = 2; j < nj; ++j) {
+        if (dist[at(i, j)] <= radius) patch.emplace_back(i, j);
+      }
+    }
+    std::vector<Eigen::Vector2d> update(patch.size());
+    for (int it = 0; it < 5000; ++it) {
+      double worst = 0.0;
+      for (std::size_t k = 0; k < patch.size(); ++k) {
+        const auto [i, j] = patch[k];
+        const Stencil s = StencilAt(g, phi, psi, i, j);
+        const Eigen::Vector2d rhs =
+            -(s.west * g.node(i - 1, j) + s.east * g.node(i + 1, j) + s.south * g.node(i, j - 1) +
+              s.north * g.node(i, j + 1) + Eigen::Vector2d(s.cross_x, s.cross_y));
+        update[k] = rhs / s.centre;
+      }
+      for (std::size_t k = 0; k < patch.size(); ++k) {
+        const auto [i, j] = patch[k];
+        const double size = std::hypot(g.x(i, j) - g.x(i, j - 1), g.y(i, j) - g.y(i, j - 1));
+        worst = std::max(worst, (update[k] - g.node(i, j)).norm() / size);
+        g.x(i, j) = update[k].x();
+        g.y(i, j) = update[k].y();
+      }
+      if (!std::isfinite(worst)) break;
+      if (worst < tolerance) break;
+    }
+    if (MinArea(g) > 0.0) return {radius, static_cast<int>(patch.size())};
+  }
+  g = smoothed;
+  return {0, 0};
+}
+
 }  // namespace
 
 GridQuality MeasureQuality(const StructuredGrid& g) {
@@ -464,6 +568,34 @@ StructuredGrid GenerateCGrid(const Naca4& section, const GridOptions& o, GridSum
                               : sum.status == GridSummary::Status::kDiverged ? "diverged"
                                                                              : "did not converge",
                               sum.iterations, sum.initial_update, sum.final_update, o.smoothing_tolerance);
+    // 5. Fold repair (grid.h): where the smoothing folded cells (e.g. the wall-normal blend at the
+    // trailing edge with a coarse wall spacing), relax the nodes near them without the blend. A
+    // grid that stays folded is returned as is (its min_area says so).
+    const std::vector<std::pair<int, int>> folded = FoldedCells(g);
+    if (!folded.empty()) {
+      sum.folded_cells = static_cast<int>(folded.size());
+      sum.folded_min_area = MinArea(g);
+      int i0 = ni, i1 = 0, j0 = nj, j1 = 0;
+      for (const auto& [i, j] : folded) {
+        i0 = std::min(i0, i), i1 = std::max(i1, i), j0 = std::min(j0, j), j1 = std::max(j1, j);
+      }
+      const std::string where = fmt::format("{} cells in i {}..{}, j {}..{}, min area {:.3g} m^2", folded.size(),
+                                            i0, i1, j0, j1, sum.folded_min_area);
+      if (sum.status == GridSummary::Status::kDiverged) {
+        sum.message += fmt::format("; folded: {}", where);  // NaN: no repair of a blown-up grid.
+      } else {
+        const auto [radius, moved] = RepairFolds(g, phi, psi, folded, o.smoothing_tolerance);
+        sum.repair_radius = radius;
+        sum.repaired_nodes = moved;
+        sum.message += radius > 0
+                           ? fmt::format("; the smoothing folded {}: repaired by relaxing the {} nodes within {} "
+                                         "of them without the wall-normal blend, min area now {:.3g} m^2",
+                                         where, moved, radius, MinArea(g))
+                           : fmt::format("; folded: {}, not repairable (relaxing the nodes within 32 of them "
+                                         "without the wall-normal blend does not unfold them)",
+                                         where);
+      }
+    }
   } else {
     sum.message = "algebraic grid (no smoothing requested)";
   }

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -215,6 +216,61 @@ TEST(CGrid, CoarseGridPositive) {
   GridSummary sum;
   GenerateCGrid(Naca4::Parse("0015"), o, &sum);
   EXPECT_GT(sum.smoothed.min_area, 0.0) << sum.message;
+}
+
+TEST(CGrid, CoarseWallSpacingFoldIsRepaired) {
+  // Seed grid with the wall spacing 1e-3 chords: the elliptic smoothing folds 32 cells at the
+  // trailing edge (i 49-50 and 249-250, j 8-15; min area -2.4e-8 m^2 at the NATA chord) while
+  // the algebraic grid is valid; the fold repair relaxes the nodes near them without the
+  // wall-normal blend. Before the repair existed this grid came out folded (solver problem 12
+  // of studies/cfd-validation/RESULTS.md).
+  GridOptions o;
+  o.wall_spacing = 1e-3;
+  GridSummary sum;
+  const StructuredGrid g = GenerateCGrid(Naca4::Parse("0015"), o, &sum);
+  EXPECT_GT(sum.algebraic.min_area, 0.0);
+  EXPECT_GT(sum.folded_cells, 0) << sum.message;  // The smoothing did fold: the case is live.
+  EXPECT_LT(sum.folded_min_area, 0.0);
+  EXPECT_GT(sum.repair_radius, 0) << sum.message;
+  EXPECT_GT(sum.smoothed.min_area, 0.0) << sum.message;
+  for (int i = 0; i < g.ni(); ++i) {
+    for (int j = 0; j < g.nj(); ++j) ASSERT_GT(g.CellArea(i, j), 0.0) << i << " " << j;
+  }
+  EXPECT_NE(sum.message.find("repaired by relaxing"), std::string::npos) << sum.message;
+  // Local: the wall spacing and the wall orthogonality of the smoothed grid are kept (the
+  // algebraic grid's orthogonality is 67 deg), only nodes near the fold move, and the repaired
+  // grid is still mirror-symmetric.
+  EXPECT_LT(sum.repaired_nodes, 1000);
+  EXPECT_NEAR(sum.smoothed.wall_spacing_min, 1e-3, 1e-9);
+  EXPECT_NEAR(sum.smoothed.wall_spacing_max, 1e-3, 1e-9);
+  EXPECT_LT(sum.smoothed.wall_orthogonality, 5.0);
+  double worst = 0.0;
+  for (int i = 0; i <= g.ni(); ++i) {
+    for (int j = 0; j <= g.nj(); ++j) {
+      worst = std::max({worst, std::abs(g.y(i, j) + g.y(g.ni() - i, j)), std::abs(g.x(i, j) - g.x(g.ni() - i, j))});
+    }
+  }
+  EXPECT_LT(worst, 1e-12);
+}
+
+TEST(CGrid, SeedGridNeedsNoRepair) {
+  GridSummary sum;
+  SeedGrid(&sum);
+  EXPECT_EQ(sum.folded_cells, 0);
+  EXPECT_EQ(sum.repair_radius, 0);
+}
+
+TEST(CGrid, SelfIntersectingSectionStaysFolded) {
+  // NACA 9199 (99 % thick, 9 % camber at 10 % chord): the section's own outline crosses itself
+  // near the leading edge; the algebraic grid is folded too, and the repair does not unfold the
+  // smoothed one: the grid is returned folded (callers reject it).
+  GridSummary sum;
+  GenerateCGrid(Naca4::Parse("9199"), GridOptions{}, &sum);
+  EXPECT_LE(sum.algebraic.min_area, 0.0);
+  EXPECT_GT(sum.folded_cells, 0);
+  EXPECT_EQ(sum.repair_radius, 0);
+  EXPECT_LE(sum.smoothed.min_area, 0.0) << sum.message;
+  EXPECT_NE(sum.message.find("not repairable"), std::string::npos) << sum.message;
 }
 
 TEST(CGrid, CellsAreClosed) {

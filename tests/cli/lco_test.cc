@@ -548,8 +548,10 @@ TEST_F(Lco, CfdPolarRejectsBadInputWithOneLine) {
   ExpectRejected(polar({"--alpha", "0", "--set", "cfd.cfl=-5"}), {"--set cfd.cfl", "-5"}, out);
   ExpectRejected(polar({"--alpha", "0", "--set", "cfd.airfoil_cells=301"}), {"--set cfd.airfoil_cells", "301"}, out);
   ExpectRejected(polar({"--alpha", "0", "--velocity", "0"}), {"--velocity", "0"}, out);
-  // A grid that folds (the generator's wall blend near the trailing edge with a coarse spacing).
-  ExpectRejected(polar({"--alpha", "0", "--set", "cfd.wall_spacing=1e-3"}), {"cfd", "folds", "wall_spacing 0.001"}, out);
+  // A grid that folds and cannot be repaired: NACA 9199's outline crosses itself, so even the
+  // algebraic grid is folded. (A coarse wall_spacing=1e-3, which used to fold the smoothed grid
+  // at the trailing edge, is repaired now: CfdGridRepairsTheFoldOfACoarseWallSpacing.)
+  ExpectRejected(polar({"--alpha", "0", "--set", "cfd.airfoil=\"9199\""}), {"cfd", "folds", "300x40"}, out);
   // The time-accurate fallback's keys.
   ExpectRejected(polar({"--alpha", "0", "--set", "cfd.unsteady_time=-1"}), {"--set cfd.unsteady_time", "-1", "positive"}, out);
   ExpectRejected(polar({"--alpha", "0", "--set", "cfd.unsteady_time_step=0"}), {"--set cfd.unsteady_time_step", "0", "positive"}, out);
@@ -559,6 +561,28 @@ TEST_F(Lco, CfdPolarRejectsBadInputWithOneLine) {
   ExpectRejected(polar({"--alpha", "0", "--set", "cfd.unsteady_time_step=2"}), {"--set cfd.unsteady_time_step", "2", "fewer than 16 steps"}, out);
   ExpectRejected(polar({"--alpha", "0", "--set", "cfd.unsteady_tme=30"}), {"--set cfd.unsteady_tme", "unknown key", "cfd.unsteady_time"}, out);
   ExpectRejected(polar({"--alpha", "0", "--set", "cfd.unsteady_time=\"long\""}), {"--set cfd.unsteady_time", "not a number"}, out);
+}
+
+TEST_F(Lco, CfdGridRepairsTheFoldOfACoarseWallSpacing) {
+  // The seed grid with wall spacing 1e-3 chords: the smoothing folds cells at the trailing edge,
+  // the generator relaxes the nodes near them without its wall-normal blend and says so; the grid
+  // is valid (exit 0).
+  const fs::path out = tmp_ / "grid";
+  const Result r = Run({"cfd", "grid", "models/nata.toml", "--wall-spacing", "1e-3", "--out", out.string()});
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  EXPECT_PRED2(Contains, r.out, "repaired by relaxing");
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(out / "grid.json"));
+  EXPECT_GT(j["quality"]["min_area_m2"].get<double>(), 0.0);
+  EXPECT_GT(j["quality_algebraic"]["min_area_m2"].get<double>(), 0.0);
+  EXPECT_LT(j["quality"]["wall_orthogonality_deg"].get<double>(), 5.0);
+  EXPECT_PRED2(Contains, j["smoothing"]["message"].get<std::string>(), "folded");
+  // The polar accepts it (the grid is checked before any output is written).
+  const fs::path polar = tmp_ / "polar";
+  const Result p = Run({"cfd", "polar", "models/nata.toml", "--alpha", "0", "--model", "euler", "--set",
+                        "cfd.wall_spacing=1e-3", "--set", "cfd.max_iterations=5", "--no-unsteady-fallback",
+                        "--no-plots", "--out", polar.string()});
+  EXPECT_NE(p.code, 2) << p.err;
+  EXPECT_TRUE(fs::exists(polar / "polar.json")) << p.err;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -40,6 +40,16 @@
 //     C; converged when the whole iteration (sweeps, redistribution, blend) moves no node by
 //     more than smoothing_tolerance times its local j-spacing.
 //     A fixed iteration budget; the Summary says whether the update fell below the tolerance.
+//  5. Fold repair. The smoothing can fold cells: with a coarse wall spacing (1e-3 chords on the
+//     seed grid) it folds 32 cells of the trailing-edge columns (i-spacing the TE cell's) 8-15
+//     lines out, where the wall-normal blend weight w_j is 0.6-0.15, although the algebraic grid
+//     is valid (the same equations without the blend, below, do not fold them). If the smoothing folded cells (and did not blow up), the
+//     interior nodes within a Chebyshev index distance `radius` of them (j >= 2: the wall
+//     spacing stays exact) are relaxed by point-Jacobi iterations of the elliptic equations
+//     above without the blend, the other nodes fixed, to the smoothing tolerance; radius 2, 4,
+//     8, 16, 32, the first that leaves every cell positive is kept (the Summary's message and
+//     fields report it). A grid that stays folded (e.g. around a self-intersecting section) is
+//     returned folded: min_area <= 0, which callers reject.
 #pragma once
 
 #include <Eigen/Core>
@@ -147,7 +157,15 @@ struct GridSummary {
   double initial_update = 0.0;  // First sweep's max node update / local cell size.
   double final_update = 0.0;    // Last sweep's.
   GridQuality algebraic;        // Before smoothing.
-  GridQuality smoothed;         // The returned grid.
+  GridQuality smoothed;         // The returned grid (after any fold repair).
+  // Fold repair (step 5 of the construction): cells the smoothing left with area <= 0 (0: none),
+  // the smallest area among them (m^2), and the repair: the radius (index steps) of the relaxed
+  // patch that unfolded them and the number of nodes in it (0, 0: no repair, or none found; then
+  // smoothed.min_area <= 0).
+  int folded_cells = 0;
+  double folded_min_area = 0.0;
+  int repair_radius = 0;
+  int repaired_nodes = 0;
   double seconds = 0.0;         // Wall-clock time of the generation.
 };
 std::string ToString(GridSummary::Status status);
