@@ -7,9 +7,9 @@
 #
 # Usage: studies/cfd-validation/run.sh [--quick] [--keep] [SECTION ...]
 #   SECTION: grid farfield nata nata-ke beta nata-fine (default: all, in that order; out/ is
-#   cleared only when all sections run), and the post-stall sections nata-stall and
-#   nata-stall-fine (only when named: an hour of machine time; tables from stall_report.py in
-#   out/stall_tables.md). --quick: the two coarsest 0012 levels, fewer angles and betas, no fine
+#   cleared only when all sections run), and the post-stall sections nata-stall,
+#   nata-fine-polar and nata-stall-fine (only when named: each an hour of machine time or more;
+#   tables from stall_report.py in out/stall_tables.md). --quick: the two coarsest 0012 levels, fewer angles and betas, no fine
 #   NATA grid (a few minutes; to check the script, not for the numbers); with nata-stall: SA
 #   only, 16 and 20 deg, 20 c/U.
 #   LCO=path runs another binary (e.g. a copy, while build/ is rebuilt).
@@ -28,9 +28,9 @@ for a in "$@"; do
   case $a in
     --quick) quick=1 ;;
     --keep) keep=1 ;;
-    grid | farfield | nata | nata-ke | beta | nata-fine | nata-stall | nata-stall-fine) sections+=("$a") ;;
+    grid | farfield | nata | nata-ke | beta | nata-fine | nata-stall | nata-fine-polar | nata-stall-fine) sections+=("$a") ;;
     *)
-      echo "run.sh: unknown argument '$a' (--quick, grid, farfield, nata, nata-ke, beta, nata-fine, nata-stall, nata-stall-fine)" >&2
+      echo "run.sh: unknown argument '$a' (--quick, grid, farfield, nata, nata-ke, beta, nata-fine, nata-stall, nata-fine-polar, nata-stall-fine)" >&2
       exit 2
       ;;
   esac
@@ -153,18 +153,40 @@ for section in "${sections[@]}"; do
       cheap=(--set cfd.unsteady_time_step=0.1)
       stall_polar stall-sst-300x40 --alpha 12:20:4 --model sst --set cfd.max_iterations=3000 \
         "${cheap[@]}"
-      stall_polar stall-ke-300x40 --alpha 12,20 --model ke --set cfd.max_iterations=3000 \
+      # k-eps from 6 deg (cold; its attached points below: RESULTS.md "k-eps below stall") to
+      # 20 deg every 2 deg, warm-started (2026-12-14: 8 deg and above all go time-accurate).
+      stall_polar stall-ke-300x40 --alpha 6:20:2 --model ke --set cfd.max_iterations=3000 \
         "${cheap[@]}"
       stall_polar stall-euler-300x40 --alpha 12:20:4 --model euler --set cfd.max_iterations=1500 \
         "${cheap[@]}"
       ;;
+    nata-fine-polar)
+      [ $quick = 1 ] && continue
+      # 600 x 80 (every spacing halved, CFL 50 as nata-fine), SA 0-16 deg, SST and Euler near
+      # 12-16 deg, steady (no fallback: a point costs 4-9 min here; 2026-12-14). The polars go to
+      # stall_report.py.
+      echo "NACA 0015, NATA condition, 600 x 80, SA, SST, Euler steady polars" >&2
+      fine=(--set cfd.ni=600 --set cfd.nj=80 --set cfd.airfoil_cells=400
+        --set cfd.wall_spacing=5e-5 --set cfd.cfl=50)
+      polar polar-sa-600x80 --alpha 0:16:2 --model sa "${fine[@]}" --set cfd.max_iterations=3000
+      # SST near its stall and Euler (as run, with the time that was left): 12-14 deg, then
+      # 14-16 deg (14 cold again); Euler 12 deg cold, then 8-12 deg.
+      polar polar-sst-600x80 --alpha 12,14 --model sst "${fine[@]}" --set cfd.max_iterations=3000
+      polar polar-euler-600x80 --alpha 12 --model euler "${fine[@]}" --set cfd.max_iterations=3000
+      polar polar-sst16-600x80 --alpha 14,16 --model sst "${fine[@]}" --set cfd.max_iterations=3000
+      polar polar-euler812-600x80 --alpha 8,12 --model euler "${fine[@]}" \
+        --set cfd.max_iterations=1500
+      ;;
     nata-stall-fine)
       [ $quick = 1 ] && continue
-      # 600 x 80 (every spacing halved, CFL 50 as nata-fine) near stall, SA: 12-18 deg.
-      echo "NACA 0015, NATA condition, 600 x 80, SA near stall" >&2
-      stall_polar stall-sa-600x80 --alpha 12:18:2 --model sa --set cfd.ni=600 --set cfd.nj=80 \
-        --set cfd.airfoil_cells=400 --set cfd.wall_spacing=5e-5 --set cfd.max_iterations=3000 \
-        --set cfd.cfl=50
+      # 600 x 80 past the steady polar's last angle, SA, time-accurately: 16 deg cold (1000
+      # steady iterations), then 18, with a shorter march than the seed grid's (20 c/U in steps
+      # of 0.1, the first 5 discarded) for time (2026-12-14).
+      echo "NACA 0015, NATA condition, 600 x 80, SA past stall" >&2
+      stall_polar stall-sa-600x80 --alpha 16,18 --model sa --set cfd.ni=600 --set cfd.nj=80 \
+        --set cfd.airfoil_cells=400 --set cfd.wall_spacing=5e-5 --set cfd.max_iterations=1000 \
+        --set cfd.cfl=50 --set cfd.unsteady_time=20 --set cfd.unsteady_transient=5 \
+        --set cfd.unsteady_time_step=0.1
       ;;
     beta)
       echo "NACA 0015, NATA condition, alpha 4, SA: artificial compressibility beta" >&2

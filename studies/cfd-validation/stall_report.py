@@ -3,9 +3,16 @@
 
 Usage: stall_report.py OUT   (OUT: studies/cfd-validation/out)
 
-Reads OUT/stall-*/polar.json (lco cfd polar with the time-accurate fallback). Per run: the lift
-slope (least squares over the converged points in -4..6 deg), CLmax and the stall angle (the
-largest CL among converged points and its angle; the first non-converged angle after it), and
+A steady point that did not reach the residual drop but whose residual fell below 1e-4 and whose
+CL, CD, CM changed by less than 1e-5 over its last 200 iterations counts as converged for the slope
+and CLmax, marked "loads settled*".
+
+Reads OUT/stall-*/polar.json (lco cfd polar with the time-accurate fallback) and
+OUT/polar-*/polar.json (steady polars without it). Per run: the lift slope (least squares over
+the converged points in -4..6 deg), CLmax and the stall angle (the largest CL among the converged
+points and the settled time-accurate points, status `unsteady`, whose time mean is a value; its
+angle; the next angle after it, and whether the largest CL is at the last angle of the run, i.e.
+no stall found in the range), and
 every point with its status; the unsteady points with their time-mean loads, min..max, rms,
 shedding frequency, Strouhal numbers and the half-window drift. Only runs that exist are shown.
 """
@@ -39,9 +46,31 @@ def late_means(run_dir, alpha):
             t_end)
 
 
-def fit_slope(points):
+def settled(run_dir, p, window=200, tol=1e-5):
+    """A steady point that stopped short of the residual drop but whose loads are converged:
+    residual drop < 1e-4 and CL, CD, CM changing less than tol over the last `window` iterations
+    of history_<tag>.csv (marked * in the tables)."""
+    if p["status"] != "not converged" or p.get("unsteady") or not p["residual_drop"] < 1e-4:
+        return False
+    path = os.path.join(run_dir, "history_a%+07.2f.csv" % p["alpha_deg"])
+    if not os.path.exists(path):
+        return False
+    rows = list(csv.DictReader(open(path)))
+    if len(rows) <= window:
+        return False
+    a, b = rows[-1 - window], rows[-1]
+    return all(abs(float(a[k]) - float(b[k])) < tol for k in ("cl", "cd", "cm"))
+
+
+def usable(run_dir, p):
+    """Converged, settled (*), or time-accurate and settled (status unsteady: the time mean)."""
+    return p["status"] in ("converged", "unsteady") or settled(run_dir, p)
+
+
+def fit_slope(points, run_dir=None):
     pts = [(p["alpha_deg"], p["cl"]) for p in points
-           if p["status"] == "converged" and -4.0 - 1e-9 <= p["alpha_deg"] <= 6.0 + 1e-9]
+           if (p["status"] == "converged" or (run_dir and settled(run_dir, p)))
+           and -4.0 - 1e-9 <= p["alpha_deg"] <= 6.0 + 1e-9]
     if len(pts) < 2:
         return None, len(pts)
     n = len(pts)
@@ -53,7 +82,8 @@ def fit_slope(points):
 
 
 def main():
-    runs = sorted(glob.glob(os.path.join(OUT, "stall-*", "polar.json")))
+    runs = sorted(glob.glob(os.path.join(OUT, "stall-*", "polar.json")) +
+                  glob.glob(os.path.join(OUT, "polar-*", "polar.json")))
     if not runs:
         print("(no stall-* runs in %s)" % OUT)
         return
@@ -65,11 +95,16 @@ def main():
         g = j["grid"]
         grid = "%dx%d" % (g["ni"], g["nj"])
         pts = j["points"]
-        slope, nfit = fit_slope(pts)
-        conv = [p for p in pts if p["status"] == "converged"]
+        rd = os.path.dirname(path)
+        slope, nfit = fit_slope(pts, rd)
+        for p in pts:
+            if settled(rd, p):
+                p["status"] = "not converged, loads settled*"
+        conv = [p for p in pts if p["status"] in ("converged", "unsteady", "not converged, loads settled*")]
         best = max(conv, key=lambda p: p["cl"]) if conv else None
         after = [p for p in pts if best and p["alpha_deg"] > best["alpha_deg"]]
         first_after = after[0] if after else None
+        at_end = best is not None and not after
         unst = [p for p in pts if p.get("unsteady") and p["unsteady"].get("cl")]
         ustr = ", ".join("%g: %.3f/%.3f" % (p["alpha_deg"], p["cl"], p["cd"]) for p in unst)
         summary.append("| %s | %s | %s | %s | %d | %s | %s | %s | %s |" % (
@@ -77,8 +112,9 @@ def main():
             "%.3f" % (slope * 180 / math.pi) if slope else "-",
             "%.4f" % slope if slope else "-", nfit,
             "%.4f" % best["cl"] if best else "-",
-            "%g deg" % best["alpha_deg"] if best else "-",
-            "%g deg (%s)" % (first_after["alpha_deg"], first_after["status"]) if first_after else "-",
+            "%g deg (%s)" % (best["alpha_deg"], best["status"]) if best else "-",
+            "%g deg: %.4f (%s)" % (first_after["alpha_deg"], first_after["cl"], first_after["status"])
+            if first_after else ("last angle of the run: no stall found" if at_end else "-"),
             ustr or "-"))
         details.append("\n### %s %s (%s)\n" % (model, grid, run))
         details.append("| alpha | CL | CD | CM | status | steady it. (drop) | CL min..max | CL rms | CD min..max | f (Hz) | St_c | St_h | drift CL/CD/CM | steps, inner/step, not inner-conv. | seconds | CL/CD last %g c/U |" % LATE)
@@ -107,9 +143,11 @@ def main():
                 base += " | | | | | | | | %.0f | |" % p["seconds"]
             details.append(base)
     print("### Post-stall polars with the time-accurate fallback (NACA 0015, NATA condition)\n")
-    print("Slope: least squares over the converged points in -4..6 deg. CLmax: largest converged CL.")
+    print("Slope: least squares over the converged points in -4..6 deg (with those whose loads settled,")
+    print("*: residual drop < 1e-4, CL/CD/CM changing < 1e-5 over the last 200 iterations). CLmax:")
+    print("largest CL among those and the settled time-accurate points (status unsteady: time mean).")
     print("Unsteady: time-mean CL/CD of the points computed time-accurately.\n")
-    print("| model | grid | slope (1/rad) | slope (1/deg) | fit points | CLmax | at | next angle | unsteady alpha: mean CL/CD |")
+    print("| model | grid | slope (1/rad) | slope (1/deg) | fit points | CLmax | at | next angle: CL | unsteady alpha: mean CL/CD |")
     print("|---|---|---|---|---|---|---|---|---|")
     print("\n".join(summary))
     print("\n".join(details))
