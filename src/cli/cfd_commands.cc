@@ -248,11 +248,19 @@ cfd::StructuredGrid GenerateCheckedGrid(const config::Case& c, const CfdSetup& s
   const cfd::GridOptions& go = setup.grid;
   cfd::StructuredGrid grid = cfd::GenerateCGrid(setup.section, go, summary);
   if (!(summary->smoothed.min_area > 0.0)) {
+    // Folded before any smoothing: the section itself (an outline that crosses itself) or the
+    // algebraic spacing; folded only after it: the smoothing, which the repair could not undo.
+    const bool algebraic = !(summary->algebraic.min_area > 0.0);
     throw InputError(
         c.source + ":cfd",
-        fmt::format("the {}x{} grid with wall_spacing {:g} and {} airfoil cells folds "
-                    "(smallest cell area {:.3g} m^2): choose a smaller wall_spacing or more nj",
-                    go.ni, go.nj, go.wall_spacing, go.airfoil_cells, summary->smoothed.min_area));
+        fmt::format("the {}x{} grid around NACA {} with wall_spacing {:g} and {} airfoil cells "
+                    "folds (smallest cell area {:.3g} m^2, {}): {}",
+                    go.ni, go.nj, c.cfd.airfoil, go.wall_spacing, go.airfoil_cells,
+                    summary->smoothed.min_area,
+                    algebraic ? "already before smoothing" : "after smoothing and its repair",
+                    algebraic ? "check cfd.airfoil (a thick, highly cambered section can cross "
+                                "itself) and the spacing options"
+                              : "choose a smaller wall_spacing or more nj"));
   }
   return grid;
 }
