@@ -999,8 +999,9 @@ SteadySummary FlowSolver::SolveSteady(const std::function<void(const IterationRe
     // Divergence: NaN anywhere, or blow-up.
     const bool finite = std::isfinite(total) && std::isfinite(rec.cl);
     int bad_i = -1, bad_j = -1;
-    const bool bad_state = WorstCell(&bad_i, &bad_j);
-    if (!finite || bad_state || total > o.divergence_factor * std::max(first_total, 1e-300)) {
+    if (!finite || NonFiniteCell(&bad_i, &bad_j) ||
+        total > o.divergence_factor * std::max(first_total, 1e-300)) {
+      const bool bad_state = WorstCell(&bad_i, &bad_j);
       s.status = SteadySummary::Status::kDiverged;
       const Eigen::Vector2d x = centre_[P(bad_i, bad_j)];
       s.message = fmt::format(
@@ -1065,7 +1066,7 @@ SteadySummary FlowSolver::SolveSteady(const std::function<void(const IterationRe
   return s;
 }
 
-bool FlowSolver::WorstCell(int* bad_i, int* bad_j) const {
+bool FlowSolver::NonFiniteCell(int* bad_i, int* bad_j) const {
   for (int j = 0; j < nj_; ++j)
     for (int i = 0; i < ni_; ++i)
       if (!Finite(w_[P(i, j)]) || !std::isfinite(t_[P(i, j)][0]) ||
@@ -1074,6 +1075,11 @@ bool FlowSolver::WorstCell(int* bad_i, int* bad_j) const {
         *bad_j = j;
         return true;
       }
+  return false;
+}
+
+bool FlowSolver::WorstCell(int* bad_i, int* bad_j) const {
+  if (NonFiniteCell(bad_i, bad_j)) return true;
   double worst = -1.0;
   *bad_i = *bad_j = 0;
   for (int j = 0; j < nj_; ++j)

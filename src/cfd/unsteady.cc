@@ -167,9 +167,9 @@ PhysicalStepRecord FlowSolver::IterateStep() {
     // res_ is still the residual the record's RMS values were taken of.
     const bool finite = std::isfinite(total) && std::isfinite(r.cl);
     int bad_i = 0, bad_j = 0;
-    const bool bad_state = WorstCell(&bad_i, &bad_j);
-    if (!finite || bad_state ||
+    if (!finite || NonFiniteCell(&bad_i, &bad_j) ||
         total > options_.divergence_factor * std::max(first_total, 1e-300)) {
+      const bool bad_state = WorstCell(&bad_i, &bad_j);
       const Eigen::Vector2d x = centre_[P(bad_i, bad_j)];
       rec.diverged = true;
       rec.message = fmt::format(

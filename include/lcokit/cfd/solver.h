@@ -318,8 +318,11 @@ class FlowSolver {
   void ComputeTimeSteps(double cfl);
   void SolveMeanFlowLines();
   void TurbulenceIteration(double cfl, std::array<double, 2>* residual);
-  // A cell with a non-finite state, else the one with the largest |R| / V (res_ as assembled);
-  // returns whether the state there is non-finite.
+  // The first cell with a non-finite state (mean flow or turbulence), if any: the cheap test of
+  // every iteration.
+  bool NonFiniteCell(int* i, int* j) const;
+  // Where a divergence is reported: a cell with a non-finite state, else the one with the
+  // largest |R| / V (res_ as assembled); returns whether the state there is non-finite.
   bool WorstCell(int* i, int* j) const;
   void ComputeCellGradients();
 

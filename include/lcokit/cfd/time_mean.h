@@ -52,6 +52,9 @@ struct TimeMeanOptions {
   // oscillating from step to step from t ~ 1 and blowing up at t = 10; dt 0.02: at t = 1.3).
   // From the previous level the same march is smooth, and its loads agree with 100 inner
   // iterations with the extrapolation to 0.1 % (mean CL 0.4680 against 0.4688 over 3 c/U).
+  // Dual time now drops the extrapolation by itself after a step whose inner iterations did not
+  // converge; it stays off here as well, because a separated march alternates converged and
+  // capped steps, and the polar points of studies/cfd-validation were computed without it.
   bool extrapolate = false;
   // Settled: the means of CL, CD and CM over the two halves of the window differ by less than
   // this (coefficient units; 0.01 is ~1 % of a post-stall CL, ~5 % of its CD).
