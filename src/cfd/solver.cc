@@ -967,26 +967,36 @@ Eigen::MatrixXd FlowSolver::Residual() {
   return r;
 }
 
+bool CflCeiling::Update(int it, double total) {
+  if (it < start_) return false;
+  if (total > previous_) ++rises_;
+  previous_ = total;
+  window_min_ = std::min(window_min_, total);
+  if ((it - start_ + 1) % kWindow != 0) return false;
+  const bool stalled = window_min_ > 0.7 * previous_window_min_;
+  const bool oscillating = rises_ >= kWindow / 10;
+  previous_window_min_ = window_min_;
+  window_min_ = std::numeric_limits<double>::infinity();
+  rises_ = 0;
+  if (!stalled || !oscillating || factor_ <= min_factor_) return false;
+  factor_ *= 0.5;
+  ++cuts_;
+  return true;
+}
+
 SteadySummary FlowSolver::SolveSteady(const std::function<void(const IterationRecord&)>& progress) {
   const auto start = std::chrono::steady_clock::now();
   SteadySummary s;
   std::array<double, 3> reference{0.0, 0.0, 0.0};
   double first_total = 0.0;
   double cfl_factor = 1.0, previous_total = 0.0;
-  // Stall control: after the ramp, every `window` iterations, if the smallest residual of the
-  // window is not below 0.7 of the previous window's, the CFL ceiling is halved (down to
-  // cfl_start). On fine near-wall grids CFL 200 can settle into an oscillation at a residual
-  // drop of 1e-3 where CFL 50 converges (studies/cfd-validation); a run that converges loses
-  // less than 30 % per window never triggers it.
-  constexpr int window = 100;
-  double ceiling = 1.0, window_min = std::numeric_limits<double>::infinity(),
-         previous_window_min = std::numeric_limits<double>::infinity();
-  int ceiling_cuts = 0;
   const SolverOptions& o = options_;
+  CflCeiling ceiling(o.cfl_ramp_iterations + 1, o.cfl_start / o.cfl_max);
   for (int it = 1; it <= o.max_iterations; ++it) {
     const double ramp = std::min(1.0, (it - 1.0) / o.cfl_ramp_iterations);
     const double cfl = std::max(
-        o.cfl_start, ceiling * cfl_factor * o.cfl_start * std::pow(o.cfl_max / o.cfl_start, ramp));
+        o.cfl_start,
+        ceiling.factor() * cfl_factor * o.cfl_start * std::pow(o.cfl_max / o.cfl_start, ramp));
     IterationRecord rec = Iterate(cfl);
     rec.iteration = it;
     s.history.push_back(rec);
@@ -1015,17 +1025,7 @@ SteadySummary FlowSolver::SolveSteady(const std::function<void(const IterationRe
     else
       cfl_factor = std::min(1.0, 1.05 * cfl_factor);
     previous_total = total;
-    if (it > o.cfl_ramp_iterations) {
-      window_min = std::min(window_min, total);
-      if ((it - o.cfl_ramp_iterations) % window == 0) {
-        if (window_min > 0.7 * previous_window_min && ceiling * o.cfl_max > o.cfl_start) {
-          ceiling *= 0.5;
-          ++ceiling_cuts;
-        }
-        previous_window_min = window_min;
-        window_min = std::numeric_limits<double>::infinity();
-      }
-    }
+    ceiling.Update(it, total);
     // Convergence.
     double drop = 0.0;
     for (int e = 0; e < 3; ++e)
@@ -1048,8 +1048,9 @@ SteadySummary FlowSolver::SolveSteady(const std::function<void(const IterationRe
       s.message = fmt::format(
           "converged in {} iterations: residual drop {:.2e}, CL {:.5f}, CD {:.5f}, CM {:.5f}{}", it,
           drop, rec.cl, rec.cd, rec.cm,
-          ceiling_cuts > 0 ? fmt::format(" (CFL ceiling halved {} times on stalls, to {:.3g})",
-                                         ceiling_cuts, std::max(o.cfl_start, ceiling * o.cfl_max))
+          ceiling.cuts() > 0
+              ? fmt::format(" (CFL ceiling halved {} times on stalls, to {:.3g})", ceiling.cuts(),
+                            std::max(o.cfl_start, ceiling.factor() * o.cfl_max))
                            : "");
       break;
     }
@@ -1059,8 +1060,8 @@ SteadySummary FlowSolver::SolveSteady(const std::function<void(const IterationRe
     s.message = fmt::format(
         "not converged in {} iterations: residual drop {:.2e} (wanted {:.1e}){}", s.iterations,
         s.residual_drop, o.residual_drop,
-        ceiling_cuts > 0 ? fmt::format("; CFL ceiling halved {} times on stalls", ceiling_cuts)
-                         : "");
+        ceiling.cuts() > 0 ? fmt::format("; CFL ceiling halved {} times on stalls", ceiling.cuts())
+                           : "");
   s.loads = ComputeLoads();
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return s;

@@ -1,6 +1,7 @@
 // lco cfd ...: registered here (see issue "The embedded flow module, part 1").
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -327,6 +328,7 @@ int CommandCfdPolar(const PolarFlags& f) {
       "physical_steps,inner_iterations_mean\n";
   std::unique_ptr<cfd::FlowSolver> previous;
   int failed = 0, unsteady_points = 0, converged_points = 0;
+  double steady_iterations = 0.0, steady_angles = 0.0;
   std::vector<std::string> tags, unsteady_tags;
   std::vector<double> unsteady_alphas;
   for (size_t n = 0; n < alphas.size(); ++n) {
@@ -337,13 +339,22 @@ int CommandCfdPolar(const PolarFlags& f) {
     auto solver = std::make_unique<cfd::FlowSolver>(grid, chord, fc, so);
     // Warm start from the previous angle if it converged (far fewer iterations along a polar).
     if (previous && !f.cold_start) solver->CopyStateFrom(*previous);
-    const double expected = std::min<double>(so.max_iterations, 600.0);
+    // Progress within the angle: 0.8 at the expected iteration count (600, then the mean of the
+    // steady angles so far), then on towards 1 without reaching it, so that a slow point does
+    // not show 100 % and an ETA of 0 s for most of its iterations (it did until 2026-12-14).
+    const double expected = std::clamp(
+        steady_angles > 0 ? steady_iterations / steady_angles : 600.0, 1.0,
+        static_cast<double>(so.max_iterations));
     const cfd::SteadySummary s = solver->SolveSteady([&](const cfd::IterationRecord& r) {
+      const double it = r.iteration;
+      const double within = it <= expected ? 0.8 * it / expected : 1.0 - 0.2 * expected / it;
       progress.Update(
-          (n + std::min(1.0, r.iteration / expected)) / alphas.size(),
+          (n + within) / alphas.size(),
           fmt::format("alpha {:g} deg, iteration {}, CL {:.4f}", alphas[n], r.iteration, r.cl));
     });
     const bool converged = s.status == cfd::SteadySummary::Status::kConverged;
+    steady_iterations += s.iterations;
+    ++steady_angles;
     const std::string tag = fmt::format("a{:+07.2f}", alphas[n]);
     tags.push_back(tag);
     std::cerr << (converged ? "" : "WARNING: ")

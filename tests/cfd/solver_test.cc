@@ -95,6 +95,48 @@ double PanelMethodLift(const std::vector<Eigen::Vector2d>& nodes, double alpha) 
   return force.y() * std::cos(alpha) - force.x() * std::sin(alpha);
 }
 
+// The steady iterations' stall control (CflCeiling) on residual histories with a known
+// character: watched from iteration 101 (after the ramp), the ceiling's floor 5 / 200.
+constexpr int kStart = 101;
+constexpr double kFloor = 5.0 / 200.0;
+
+TEST(CflCeiling, ASlowSteadyDecreaseKeepsTheCeiling) {
+  // 10 % per window of 100 (0.999^100 = 0.905): "stalled" by the 0.7 rule, but monotone. This is
+  // how the angle change of a warm-started polar point decays on a fine grid; the old rule
+  // halved the ceiling four times here and the point stopped converging.
+  CflCeiling c(kStart, kFloor);
+  double r = 1.0;
+  for (int it = 1; it <= 3000; ++it, r *= 0.999) EXPECT_FALSE(c.Update(it, r)) << it;
+  EXPECT_EQ(c.cuts(), 0);
+  EXPECT_EQ(c.factor(), 1.0);
+}
+
+TEST(CflCeiling, AnOscillatingStallIsHalvedWindowByWindowDownToTheFloor) {
+  // A residual that swings between two levels without falling: what CFL 200 does on the fine
+  // NACA 0012 grids. One halving per window, 1 -> 1/64 (the first factor not above 5 / 200).
+  CflCeiling c(kStart, kFloor);
+  std::vector<int> cut_at;
+  for (int it = 1; it <= 3000; ++it) {
+    if (c.Update(it, it % 2 == 0 ? 1e-3 : 1.5e-3)) cut_at.push_back(it);
+  }
+  // The first window (101-200) has no previous window to stall against.
+  EXPECT_EQ(cut_at, (std::vector<int>{300, 400, 500, 600, 700, 800}));
+  EXPECT_EQ(c.cuts(), 6);
+  EXPECT_DOUBLE_EQ(c.factor(), 1.0 / 64.0);
+}
+
+TEST(CflCeiling, AnOscillationThatConvergesAndTheRampAreLeftAlone) {
+  CflCeiling c(kStart, kFloor);
+  double r = 1.0;
+  for (int it = 1; it <= 3000; ++it, r *= 0.97) {
+    // Flat and oscillating before the start (the ramp), then falling 95 % per window while it
+    // oscillates by 30 %.
+    const double total = it < kStart ? (it % 2 == 0 ? 1.0 : 2.0) : r * (it % 2 == 0 ? 1.0 : 1.3);
+    EXPECT_FALSE(c.Update(it, total)) << it;
+  }
+  EXPECT_EQ(c.cuts(), 0);
+}
+
 TEST(FlowSolver, UniformFlowHasZeroResidualAwayFromTheWall) {
   // Closed cells and the wake-cut ghosts: a uniform state is an exact discrete solution wherever
   // the wall does not enter the stencil (every cell of the wake columns, and j >= 2).

@@ -47,6 +47,7 @@
 #include <array>
 #include <functional>
 #include <istream>
+#include <limits>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -125,6 +126,37 @@ struct IterationRecord {
   std::array<double, 3> residual{};  // RMS of R / V: continuity, x- and y-momentum.
   std::array<double, 2> turbulence_residual{};
   double cl = 0.0, cd = 0.0, cm = 0.0;
+};
+
+// Stall control of the steady iterations: after the CFL ramp, every `window` iterations, the
+// CFL ceiling (a factor on SolverOptions::cfl_max, 1 at the start) is halved when the window's
+// smallest residual is not below 0.7 of the previous window's AND the residual rose in at least
+// a tenth of the window's iterations: an oscillating stall, what too high a CFL does on fine
+// near-wall grids (NACA 0012, Re 6e6, 272 x 68 at CFL 200: residual stuck at 4e-3 with CL
+// swinging 0.96-1.10; one halving converges it in 863 iterations). A residual that falls slowly
+// but steadily is not cut: until 2026-12-14 it was, and a warm-started polar point (the same
+// grid, 10 deg from 0 deg at CFL 50, where the angle change decays slowly) was halved four
+// times to CFL 5 and stopped at a residual drop of 0.58 after 3000 iterations, where the cold
+// start converges (studies/cfd-validation/RESULTS.md).
+class CflCeiling {
+ public:
+  static constexpr int kWindow = 100;
+  // `start`: the first iteration watched (after the ramp); `min_factor`: the ceiling's floor.
+  CflCeiling(int start, double min_factor) : start_(start), min_factor_(min_factor) {}
+  // Feeds iteration `it`'s residual (the sum of the mean-flow RMS residuals); true when the
+  // ceiling has just been halved.
+  bool Update(int it, double total);
+  double factor() const { return factor_; }
+  int cuts() const { return cuts_; }
+
+ private:
+  int start_;
+  double min_factor_;
+  double factor_ = 1.0;
+  int cuts_ = 0, rises_ = 0;
+  double previous_ = std::numeric_limits<double>::infinity();
+  double window_min_ = std::numeric_limits<double>::infinity();
+  double previous_window_min_ = std::numeric_limits<double>::infinity();
 };
 
 struct SteadySummary {
