@@ -283,6 +283,9 @@ void FlowSolver::CopyStateFrom(const FlowSolver& other) {
   w_ = other.w_;
   t_ = other.t_;
   circulation_ = other.circulation_;
+  inherited_reference_ = other.steady_reference_;
+  for (int e = 0; e < 3; ++e)
+    inherited_reference_[e] = std::max(inherited_reference_[e], other.inherited_reference_[e]);
   FillGhosts();
   UpdateEddyViscosity();
 }
@@ -967,27 +970,52 @@ Eigen::MatrixXd FlowSolver::Residual() {
   return r;
 }
 
+namespace {
+
+// "halved 3 times on stalls, to 25" / "... , the last undone: 50".
+std::string CeilingHistory(const CflCeiling& c, const SolverOptions& o) {
+  return fmt::format("halved {} times on stalls{}, to {:.3g}", c.cuts(),
+                     c.undone() > 0 ? ", the last undone (it did not help)" : "",
+                     std::max(o.cfl_start, c.factor() * o.cfl_max));
+}
+
+}  // namespace
+
 bool CflCeiling::Update(int it, double total) {
   if (it < start_) return false;
   if (total > previous_) ++rises_;
   previous_ = total;
   window_min_ = std::min(window_min_, total);
   if ((it - start_ + 1) % kWindow != 0) return false;
-  const bool stalled = window_min_ > 0.7 * previous_window_min_;
+  // Progress of the window: its smallest residual over the previous window's (0 for the first).
+  const double ratio = std::isfinite(previous_window_min_) ? window_min_ / previous_window_min_
+                                                            : 0.0;
+  const bool stalled = ratio > 0.7;
   const bool oscillating = rises_ >= kWindow / 10;
   previous_window_min_ = window_min_;
   window_min_ = std::numeric_limits<double>::infinity();
   rises_ = 0;
-  if (!stalled || !oscillating || factor_ <= min_factor_) return false;
+  if (pending_) {
+    pending_ = false;
+    if (stalled && ratio > ratio_at_cut_ - 0.05) {
+      // The halving did not end the stall nor ease it: not the CFL's. Undone, for good.
+      factor_ *= 2.0;
+      ++undone_;
+      return false;
+    }
+  }
+  if (undone_ > 0 || !stalled || !oscillating || factor_ <= min_factor_) return false;
   factor_ *= 0.5;
   ++cuts_;
+  pending_ = true;
+  ratio_at_cut_ = ratio;
   return true;
 }
 
 SteadySummary FlowSolver::SolveSteady(const std::function<void(const IterationRecord&)>& progress) {
   const auto start = std::chrono::steady_clock::now();
   SteadySummary s;
-  std::array<double, 3> reference{0.0, 0.0, 0.0};
+  std::array<double, 3> reference = inherited_reference_;  // Zero unless warm-started.
   double first_total = 0.0;
   double cfl_factor = 1.0, previous_total = 0.0;
   const SolverOptions& o = options_;
@@ -1048,10 +1076,7 @@ SteadySummary FlowSolver::SolveSteady(const std::function<void(const IterationRe
       s.message = fmt::format(
           "converged in {} iterations: residual drop {:.2e}, CL {:.5f}, CD {:.5f}, CM {:.5f}{}", it,
           drop, rec.cl, rec.cd, rec.cm,
-          ceiling.cuts() > 0
-              ? fmt::format(" (CFL ceiling halved {} times on stalls, to {:.3g})", ceiling.cuts(),
-                            std::max(o.cfl_start, ceiling.factor() * o.cfl_max))
-                           : "");
+          ceiling.cuts() > 0 ? fmt::format(" (CFL ceiling {})", CeilingHistory(ceiling, o)) : "");
       break;
     }
   }
@@ -1060,8 +1085,7 @@ SteadySummary FlowSolver::SolveSteady(const std::function<void(const IterationRe
     s.message = fmt::format(
         "not converged in {} iterations: residual drop {:.2e} (wanted {:.1e}){}", s.iterations,
         s.residual_drop, o.residual_drop,
-        ceiling.cuts() > 0 ? fmt::format("; CFL ceiling halved {} times on stalls", ceiling.cuts())
-                           : "");
+        ceiling.cuts() > 0 ? fmt::format("; CFL ceiling {}", CeilingHistory(ceiling, o)) : "");
   s.loads = ComputeLoads();
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return s;

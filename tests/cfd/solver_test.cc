@@ -111,17 +111,59 @@ TEST(CflCeiling, ASlowSteadyDecreaseKeepsTheCeiling) {
   EXPECT_EQ(c.factor(), 1.0);
 }
 
-TEST(CflCeiling, AnOscillatingStallIsHalvedWindowByWindowDownToTheFloor) {
-  // A residual that swings between two levels without falling: what CFL 200 does on the fine
-  // NACA 0012 grids. One halving per window, 1 -> 1/64 (the first factor not above 5 / 200).
-  CflCeiling c(kStart, kFloor);
+// A model of a CFL-limited iteration: each window's progress ratio (its smallest residual over
+// the previous window's) is `ratio(factor)`, with the residual swinging by 30 % from one
+// iteration to the next (an oscillating stall). Returns the iterations at which it was halved.
+std::vector<int> Drive(CflCeiling* c, double (*ratio)(double factor), int iterations = 3000) {
   std::vector<int> cut_at;
-  for (int it = 1; it <= 3000; ++it) {
-    if (c.Update(it, it % 2 == 0 ? 1e-3 : 1.5e-3)) cut_at.push_back(it);
+  double r = 1.0;
+  for (int it = 1; it <= iterations; ++it) {
+    r *= std::pow(ratio(c->factor()), 0.01);
+    if (c->Update(it, it % 2 == 0 ? r : 1.3 * r)) cut_at.push_back(it);
   }
+  return cut_at;
+}
+
+TEST(CflCeiling, ACutThatEndsTheStallIsKept) {
+  // Stuck at the full ceiling, converging (95 % per window) at half of it: what CFL 200 does
+  // on NACA 0012 at 272 x 68, where one halving converges it.
+  CflCeiling c(kStart, kFloor);
+  const auto cut_at = Drive(&c, [](double f) { return f < 1.0 ? 0.05 : 1.0; });
   // The first window (101-200) has no previous window to stall against.
+  EXPECT_EQ(cut_at, (std::vector<int>{300}));
+  EXPECT_EQ(c.undone(), 0);
+  EXPECT_EQ(c.factor(), 0.5);
+}
+
+TEST(CflCeiling, CutsThatEaseTheStallGoOnUntilItEnds) {
+  CflCeiling c(kStart, kFloor);
+  const auto cut_at = Drive(&c, [](double f) {
+    return f == 1.0 ? 1.0 : f == 0.5 ? 0.85 : f == 0.25 ? 0.75 : 0.4;
+  });
+  EXPECT_EQ(cut_at, (std::vector<int>{300, 400, 500}));
+  EXPECT_EQ(c.undone(), 0);
+  EXPECT_EQ(c.factor(), 0.125);
+}
+
+TEST(CflCeiling, ACutThatDoesNotHelpIsUndoneForGood) {
+  // A stall the CFL has nothing to do with (a residual at its floor; SST on the same grid rose
+  // tenfold when the old rule cut it four times): one cut, judged useless a window later,
+  // undone, and no more.
+  CflCeiling c(kStart, kFloor);
+  const auto cut_at = Drive(&c, [](double) { return 1.0; });
+  EXPECT_EQ(cut_at, (std::vector<int>{300}));
+  EXPECT_EQ(c.cuts(), 1);
+  EXPECT_EQ(c.undone(), 1);
+  EXPECT_EQ(c.factor(), 1.0);
+}
+
+TEST(CflCeiling, TheCeilingStopsAtItsFloor) {
+  // Each cut eases the stall a little but never ends it: halvings down to the floor, 1 -> 1/64
+  // (the first factor not above 5 / 200), then none.
+  CflCeiling c(kStart, kFloor);
+  const auto cut_at = Drive(&c, [](double f) { return 0.99 - 0.055 * std::log2(1.0 / f); });
   EXPECT_EQ(cut_at, (std::vector<int>{300, 400, 500, 600, 700, 800}));
-  EXPECT_EQ(c.cuts(), 6);
+  EXPECT_EQ(c.undone(), 0);
   EXPECT_DOUBLE_EQ(c.factor(), 1.0 / 64.0);
 }
 
@@ -162,6 +204,28 @@ TEST(FlowSolver, SymmetricSectionAtZeroIncidenceHasNoLiftAndNearlyNoInviscidDrag
   EXPECT_GT(s.loads.cd, -1e-3);
   EXPECT_LT(s.loads.cd, 4e-3);
   EXPECT_EQ(s.loads.cd_friction, 0.0);
+}
+
+TEST(FlowSolver, AConvergedStateRestartedIsConvergedOnceTheLoadWindowHasPassed) {
+  // A warm start measures its residual drop from the reference of the solve it came from: a
+  // converged state handed to a new solver at the same angle is converged as soon as the loads
+  // have been watched for the load window. Measured from its own first residuals (before
+  // 2026-12-14) the drop of 1e-6 asked for a residual far below the converged one, and this
+  // solve ran to max_iterations.
+  const StructuredGrid grid = CoarseGrid();
+  FlowConditions fc;
+  fc.alpha_deg = 4.0;
+  const SolverOptions o = Options(TurbulenceModel::kEuler);
+  FlowSolver cold(grid, 1.0, fc, o);
+  const SteadySummary a = cold.SolveSteady();
+  ASSERT_EQ(a.status, SteadySummary::Status::kConverged) << a.message;
+  FlowSolver warm(grid, 1.0, fc, o);
+  warm.CopyStateFrom(cold);
+  const SteadySummary b = warm.SolveSteady();
+  ASSERT_EQ(b.status, SteadySummary::Status::kConverged) << b.message;
+  EXPECT_EQ(b.iterations, o.load_window + 1);
+  EXPECT_NEAR(b.loads.cl, a.loads.cl, 1e-5);
+  EXPECT_LT(b.residual_drop, o.residual_drop);
 }
 
 TEST(FlowSolver, InviscidLiftMatchesAPanelMethod) {

@@ -84,7 +84,8 @@ struct SolverOptions {
   int linear_sweeps = 2;               // Symmetric line Gauss-Seidel sweeps per iteration.
   int max_iterations = 3000;
   // Converged when the RMS residual of every mean-flow equation has fallen by `residual_drop`
-  // from its largest value in the first iterations AND CL, CD, CM have changed by less than
+  // from its largest value in the first iterations (or the reference of the solver warm-started
+  // from, if larger: FlowSolver::CopyStateFrom) AND CL, CD, CM have changed by less than
   // `load_tolerance` over the last `load_window` iterations.
   double residual_drop = 1e-6;
   double load_tolerance = 1e-5;
@@ -133,11 +134,14 @@ struct IterationRecord {
 // smallest residual is not below 0.7 of the previous window's AND the residual rose in at least
 // a tenth of the window's iterations: an oscillating stall, what too high a CFL does on fine
 // near-wall grids (NACA 0012, Re 6e6, 272 x 68 at CFL 200: residual stuck at 4e-3 with CL
-// swinging 0.96-1.10; one halving converges it in 863 iterations). A residual that falls slowly
-// but steadily is not cut: until 2026-12-14 it was, and a warm-started polar point (the same
-// grid, 10 deg from 0 deg at CFL 50, where the angle change decays slowly) was halved four
-// times to CFL 5 and stopped at a residual drop of 0.58 after 3000 iterations, where the cold
-// start converges (studies/cfd-validation/RESULTS.md).
+// swinging 0.96-1.10; one halving converges it in 863 iterations). A cut is judged by the
+// window after it: if that window is still stalled and its ratio no better than the one that
+// caused the cut (by 0.05), the cut is undone and no further cut is made.
+// Until 2026-12-14 every stall was cut and no cut was undone: a residual that falls slowly but
+// steadily (a warm-started polar point, the angle change decaying; the same grid, 10 deg from
+// 0 deg at CFL 50) was halved four times to CFL 5 and stopped at a residual drop of 0.58 after
+// 3000 iterations where the cold start converges; a residual at its floor (SST, same grid,
+// drop 2e-6) was cut four times and rose tenfold at the lower CFL (studies/cfd-validation).
 class CflCeiling {
  public:
   static constexpr int kWindow = 100;
@@ -147,13 +151,16 @@ class CflCeiling {
   // ceiling has just been halved.
   bool Update(int it, double total);
   double factor() const { return factor_; }
-  int cuts() const { return cuts_; }
+  int cuts() const { return cuts_; }      // Halvings made (an undone one included).
+  int undone() const { return undone_; }  // Halvings undone (0 or 1).
 
  private:
   int start_;
   double min_factor_;
   double factor_ = 1.0;
-  int cuts_ = 0, rises_ = 0;
+  int cuts_ = 0, undone_ = 0, rises_ = 0;
+  bool pending_ = false;        // A cut at the end of the last window, to be judged.
+  double ratio_at_cut_ = 0.0;  // The stall ratio that caused it.
   double previous_ = std::numeric_limits<double>::infinity();
   double window_min_ = std::numeric_limits<double>::infinity();
   double previous_window_min_ = std::numeric_limits<double>::infinity();
@@ -256,7 +263,13 @@ class FlowSolver {
   int nj() const { return nj_; }
   const StructuredGrid& grid() const { return grid_; }  // Scaled to chord 1.
   // Takes the cell states (mean flow and turbulence) and the circulation of another solver on
-  // the same grid (a warm start, e.g. the previous angle of a polar).
+  // the same grid (a warm start, e.g. the previous angle of a polar), and the reference of its
+  // residual drop: SolveSteady measures the drop from the larger of its own first residuals and
+  // the other's reference, so that a warm start converges to the same absolute residual as a
+  // cold one. Measured from its own first residuals, already small, the same drop asked for a
+  // residual 10-100 times smaller: warm-started points of the NACA 0012 family stopped at a drop
+  // of 1e-5-1e-4 after 3000 iterations with the loads those of the converged cold start to 4-5
+  // digits (studies/cfd-validation, 2026-12-14).
   void CopyStateFrom(const FlowSolver& other);
   const FlowConditions& conditions() const { return conditions_; }
   const SolverOptions& options() const { return options_; }
@@ -408,6 +421,7 @@ class FlowSolver {
   bool step_open_ = false;     // MoveGrid has opened a step (RetargetGrid may follow).
   bool last_step_converged_ = true;  // The last IterateStep converged (extrapolate the next).
   std::array<double, 3> steady_reference_{};  // Of the last SolveSteady (the inner floor).
+  std::array<double, 3> inherited_reference_{};  // From CopyStateFrom (the steady drop's).
   void PlaceNewLevel(const StructuredGrid& next, const SectionMotion& motion,
                      const Eigen::Vector2d& pivot);
   // Line units of the implicit solves, the half of the C (thread) of each, and each column's half.
