@@ -93,12 +93,10 @@ for section in "${sections[@]}"; do
         # CFL 200 (the default) fails on L2 and L3 (residual growth from iteration ~110 at 10 deg):
         # 50 there. The steady state does not depend on it (L0: same CL to 8 digits at 50 and 200).
         case $name in L2 | L3) g+=(--set cfd.cfl=50) ;; esac
-        # SA: 0, 10, 15 deg on L0-L1; 10 and 15 on L2 (0 deg did not reach the residual drop in
-        # 3000 iterations there); 10 on L3. SST: 10 deg (the TMR anchor) on L0-L2. (Time: L3 costs
-        # 3-5 min per cold point on the shared machine.)
-        case $name in L0 | L1) sa=0,10,15 ;; L2) sa=10,15 ;; *) sa=10 ;; esac
-        polar "n0012-sa-$name" --alpha "$sa" --model sa "${n0012[@]}" "${g[@]}"
-        [ "$name" = L3 ] || polar "n0012-sst-$name" --alpha 10 --model sst "${n0012[@]}" "${g[@]}"
+        # SA and SST at 0, 10, 15 deg on every level (warm-started in that order). Until
+        # 2026-12-14 only SA 0-15 on L0-L1, 10-15 on L2, 10 on L3 and SST 10 on L0-L2 were run.
+        polar "n0012-sa-$name" --alpha 0,10,15 --model sa "${n0012[@]}" "${g[@]}"
+        polar "n0012-sst-$name" --alpha 0,10,15 --model sst "${n0012[@]}" "${g[@]}"
       done
       ;;
     farfield)
