@@ -991,11 +991,12 @@ bool CflCeiling::Update(int it, double total) {
   const double ratio = std::isfinite(previous_window_min_) ? window_min_ / previous_window_min_
                                                             : 0.0;
   const bool stalled = ratio > 0.7;
-  const bool oscillating = rises_ >= kWindow / 10;
+  const bool every_stall = rule_ == Rule::kEveryStall;
+  const bool oscillating = every_stall || rises_ >= kWindow / 10;
   previous_window_min_ = window_min_;
   window_min_ = std::numeric_limits<double>::infinity();
   rises_ = 0;
-  if (pending_) {
+  if (pending_ && !every_stall) {
     pending_ = false;
     if (stalled && ratio > ratio_at_cut_ - 0.05) {
       // The halving did not end the stall nor ease it: not the CFL's. Undone, for good.
@@ -1019,7 +1020,10 @@ SteadySummary FlowSolver::SolveSteady(const std::function<void(const IterationRe
   double first_total = 0.0;
   double cfl_factor = 1.0, previous_total = 0.0;
   const SolverOptions& o = options_;
-  CflCeiling ceiling(o.cfl_ramp_iterations + 1, o.cfl_start / o.cfl_max);
+  CflCeiling ceiling(o.cfl_ramp_iterations + 1, o.cfl_start / o.cfl_max,
+                     o.model == TurbulenceModel::kKEpsilon
+                         ? CflCeiling::Rule::kEveryStall
+                         : CflCeiling::Rule::kOscillatingStallWithUndo);
   for (int it = 1; it <= o.max_iterations; ++it) {
     const double ramp = std::min(1.0, (it - 1.0) / o.cfl_ramp_iterations);
     const double cfl = std::max(

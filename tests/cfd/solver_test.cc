@@ -167,6 +167,21 @@ TEST(CflCeiling, TheCeilingStopsAtItsFloor) {
   EXPECT_DOUBLE_EQ(c.factor(), 1.0 / 64.0);
 }
 
+TEST(CflCeiling, KEpsilonsRuleHalvesEveryStallAndUndoesNothing) {
+  // The rule before 2026-12-14, kept for k-eps: the slow steady decrease and the useless cut of
+  // the tests above are both halved, window by window, down to the floor.
+  for (bool oscillating : {false, true}) {
+    CflCeiling c(kStart, kFloor, CflCeiling::Rule::kEveryStall);
+    double r = 1.0;
+    std::vector<int> cut_at;
+    for (int it = 1; it <= 3000; ++it, r *= 0.999)
+      if (c.Update(it, oscillating && it % 2 == 1 ? 1.3 * r : r)) cut_at.push_back(it);
+    EXPECT_EQ(cut_at, (std::vector<int>{300, 400, 500, 600, 700, 800})) << oscillating;
+    EXPECT_EQ(c.undone(), 0);
+    EXPECT_DOUBLE_EQ(c.factor(), 1.0 / 64.0);
+  }
+}
+
 TEST(CflCeiling, AnOscillationThatConvergesAndTheRampAreLeftAlone) {
   CflCeiling c(kStart, kFloor);
   double r = 1.0;

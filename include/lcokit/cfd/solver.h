@@ -142,11 +142,19 @@ struct IterationRecord {
 // 0 deg at CFL 50) was halved four times to CFL 5 and stopped at a residual drop of 0.58 after
 // 3000 iterations where the cold start converges; a residual at its floor (SST, same grid,
 // drop 2e-6) was cut four times and rose tenfold at the lower CFL (studies/cfd-validation).
+// k-eps keeps the rule before 2026-12-14 (kEveryStall: every stall halved, no undo): its steady
+// iterations need the cascade down to CFL 5 (seed grid, 6 deg: converged in 2987 iterations at
+// CFL 5; with the new rule the first halving was undone and the point oscillated at CFL 200
+// with CL 0.69 instead of 0.615, and at 12-16 deg the steady iterates became meaningless: CD
+// 0.13-0.48). A controller that also raises the ceiling again when the residual is calm would
+// serve both; not done.
 class CflCeiling {
  public:
   static constexpr int kWindow = 100;
+  enum class Rule { kOscillatingStallWithUndo, kEveryStall };
   // `start`: the first iteration watched (after the ramp); `min_factor`: the ceiling's floor.
-  CflCeiling(int start, double min_factor) : start_(start), min_factor_(min_factor) {}
+  CflCeiling(int start, double min_factor, Rule rule = Rule::kOscillatingStallWithUndo)
+      : start_(start), min_factor_(min_factor), rule_(rule) {}
   // Feeds iteration `it`'s residual (the sum of the mean-flow RMS residuals); true when the
   // ceiling has just been halved.
   bool Update(int it, double total);
@@ -157,6 +165,7 @@ class CflCeiling {
  private:
   int start_;
   double min_factor_;
+  Rule rule_;
   double factor_ = 1.0;
   int cuts_ = 0, undone_ = 0, rises_ = 0;
   bool pending_ = false;        // A cut at the end of the last window, to be judged.
