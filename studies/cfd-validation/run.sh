@@ -8,7 +8,8 @@
 # Usage: studies/cfd-validation/run.sh [--quick] [--keep] [SECTION ...]
 #   SECTION: grid farfield nata nata-ke beta nata-fine (default: all, in that order; out/ is
 #   cleared only when all sections run), and the post-stall sections nata-stall,
-#   nata-fine-polar and nata-stall-fine (only when named: each an hour of machine time or more;
+#   nata-fine-polar, nata-stall-fine and nata-fine-euler (only when named: an hour of machine
+#   time or more each, nata-fine-euler ~45 min;
 #   tables from stall_report.py in out/stall_tables.md). --quick: the two coarsest 0012 levels, fewer angles and betas, no fine
 #   NATA grid (a few minutes; to check the script, not for the numbers); with nata-stall: SA
 #   only, 16 and 20 deg, 20 c/U.
@@ -28,9 +29,9 @@ for a in "$@"; do
   case $a in
     --quick) quick=1 ;;
     --keep) keep=1 ;;
-    grid | farfield | nata | nata-ke | beta | nata-fine | nata-stall | nata-fine-polar | nata-stall-fine) sections+=("$a") ;;
+    grid | farfield | nata | nata-ke | beta | nata-fine | nata-stall | nata-fine-polar | nata-stall-fine | nata-fine-euler) sections+=("$a") ;;
     *)
-      echo "run.sh: unknown argument '$a' (--quick, grid, farfield, nata, nata-ke, beta, nata-fine, nata-stall, nata-fine-polar, nata-stall-fine)" >&2
+      echo "run.sh: unknown argument '$a' (--quick, grid, farfield, nata, nata-ke, beta, nata-fine, nata-stall, nata-fine-polar, nata-stall-fine, nata-fine-euler)" >&2
       exit 2
       ;;
   esac
@@ -187,6 +188,55 @@ for section in "${sections[@]}"; do
         --set cfd.airfoil_cells=400 --set cfd.wall_spacing=5e-5 --set cfd.max_iterations=1000 \
         --set cfd.cfl=50 --set cfd.unsteady_time=20 --set cfd.unsteady_transient=5 \
         --set cfd.unsteady_time_step=0.1
+      # SST 4-20 deg with the same short march (section 7, 2026-12-14; 0 deg not run: a symmetric
+      # point, CL = 0, whose steady residual stalls at 1e-5 and would be marched for nothing);
+      # Euler 8 deg cold with the fallback (the time-accurate check of section 7); k-eps 4 and 8
+      # deg steady, and 14 deg (for time).
+      short=(--set cfd.unsteady_time=20 --set cfd.unsteady_transient=5 --set cfd.unsteady_time_step=0.1)
+      fine=(--set cfd.ni=600 --set cfd.nj=80 --set cfd.airfoil_cells=400
+        --set cfd.wall_spacing=5e-5 --set cfd.cfl=50)
+      stall_polar stall-sst-600x80 --alpha 4,8,12,14,16,20 --model sst "${fine[@]}" \
+        --set cfd.max_iterations=3000 "${short[@]}"
+      stall_polar stall-euler-600x80 --alpha 8 --model euler "${fine[@]}" \
+        --set cfd.max_iterations=1500 "${short[@]}"
+      polar polar-ke-600x80 --alpha 4,8 --model ke "${fine[@]}" --set cfd.max_iterations=3000
+      # k-eps 14 deg cold with half of the short march (10 c/U, 5 discarded), for time.
+      stall_polar stall-ke-600x80 --alpha 14 --model ke "${fine[@]}" --set cfd.max_iterations=3000 \
+        --set cfd.unsteady_time=10 --set cfd.unsteady_transient=5 --set cfd.unsteady_time_step=0.1
+      ;;
+    nata-fine-euler)
+      [ $quick = 1 ] && continue
+      # Why steady Euler fails on 600 x 80 (section 7, 2026-12-14): cold starts at CFL 10 and 50,
+      # 4 and 8 deg, the seed grid's wall spacing on 600 x 80, the intermediate 450 x 60, and the
+      # seed grid itself; 1500 iterations each, steady (a few minutes in all).
+      echo "NACA 0015, NATA condition, Euler on finer grids: the steady iteration" >&2
+      g6=(--set cfd.ni=600 --set cfd.nj=80 --set cfd.airfoil_cells=400)
+      e=(--model euler --set cfd.max_iterations=1500)
+      polar euler-diag-300x40-a8 --alpha 8 "${e[@]}"
+      polar euler-diag-600x80-a8 --alpha 8 "${e[@]}" "${g6[@]}" --set cfd.wall_spacing=5e-5 \
+        --set cfd.cfl=50
+      polar euler-diag-600x80-a8-cfl10 --alpha 8 "${e[@]}" "${g6[@]}" --set cfd.wall_spacing=5e-5 \
+        --set cfd.cfl=10
+      polar euler-diag-600x80-a4 --alpha 4 "${e[@]}" "${g6[@]}" --set cfd.wall_spacing=5e-5 \
+        --set cfd.cfl=50
+      polar euler-diag-600x80-ws1e-4-a8 --alpha 8 "${e[@]}" "${g6[@]}" --set cfd.wall_spacing=1e-4 \
+        --set cfd.cfl=50
+      polar euler-diag-450x60-a8 --alpha 8 "${e[@]}" --set cfd.ni=450 --set cfd.nj=60 \
+        --set cfd.airfoil_cells=300 --set cfd.wall_spacing=7.07e-5 --set cfd.cfl=50
+      # The fixed-CFL iterations (no stall control) of euler_diagnosis.cc, if the library is built.
+      if [ -f "$root/build/liblcokit_cfd.a" ] && [ -f "$root/build/liblcokit_core.a" ]; then
+        g++ -O2 -std=c++20 -fopenmp -I"$root/include" -I/usr/include/eigen3 \
+          "$here/euler_diagnosis.cc" "$root/build/liblcokit_cfd.a" "$root/build/liblcokit_core.a" \
+          -lfmt -o "$out/euler_diagnosis"
+        for run in "4 vanalbada 1500 1500" "8 vanalbada 1500 3000" "4 none 100 3000" \
+          "8 none 100 5000" "12 none 100 5000" "16 none 100 5000"; do
+          read -r a lim it1 it2 <<<"$run"
+          "$out/euler_diagnosis" 600 80 400 5e-5 "$a" "$lim" "$it1" "$it2" 50 \
+            "$out/euler_diagnosis_a${a}_${lim}.vtk" >"$out/euler_diagnosis_a${a}_${lim}.out" 2>&1
+        done
+      else
+        echo "run.sh: build/liblcokit_cfd.a not found: euler_diagnosis skipped" >&2
+      fi
       ;;
     beta)
       echo "NACA 0015, NATA condition, alpha 4, SA: artificial compressibility beta" >&2
