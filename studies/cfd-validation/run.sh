@@ -203,6 +203,9 @@ for section in "${sections[@]}"; do
       # k-eps 14 deg cold with half of the short march (10 c/U, 5 discarded), for time.
       stall_polar stall-ke-600x80 --alpha 14 --model ke "${fine[@]}" --set cfd.max_iterations=3000 \
         --set cfd.unsteady_time=10 --set cfd.unsteady_transient=5 --set cfd.unsteady_time_step=0.1
+      # SA 14 and 16 deg cold, steady, with twice section 6's budget.
+      polar polar-sa14-600x80 --alpha 14 --model sa "${fine[@]}" --set cfd.max_iterations=6000
+      polar polar-sa16-600x80 --alpha 16 --model sa "${fine[@]}" --set cfd.max_iterations=6000
       ;;
     nata-fine-euler)
       [ $quick = 1 ] && continue
