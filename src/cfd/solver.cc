@@ -972,7 +972,8 @@ Eigen::MatrixXd FlowSolver::Residual() {
 
 namespace {
 
-// "halved 3 times on stalls, to 25" / "... , the last undone: 50".
+// "halved 3 times on stalls, to 25" / "halved 1 times on stalls, the last undone (it did not
+// help), to 50".
 std::string CeilingHistory(const CflCeiling& c, const SolverOptions& o) {
   return fmt::format("halved {} times on stalls{}, to {:.3g}", c.cuts(),
                      c.undone() > 0 ? ", the last undone (it did not help)" : "",
