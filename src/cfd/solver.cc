@@ -982,6 +982,43 @@ std::string CeilingHistory(const CflCeiling& c, const SolverOptions& o) {
 
 }  // namespace
 
+StallControl ParseStallControl(const std::string& name, const std::string& where) {
+  for (StallControl c : {StallControl::kAuto, StallControl::kJudged, StallControl::kEveryStall,
+                         StallControl::kOff}) {
+    if (name == ToString(c)) return c;
+  }
+  throw InputError(where, "'" + name +
+                              "' is not a stall control; accepted: auto (by model), judged, "
+                              "every-stall, off");
+}
+
+std::string ToString(StallControl control) {
+  switch (control) {
+    case StallControl::kAuto:
+      return "auto";
+    case StallControl::kJudged:
+      return "judged";
+    case StallControl::kEveryStall:
+      return "every-stall";
+    case StallControl::kOff:
+      return "off";
+  }
+  LCOKIT_CHECK_MSG(false, "unknown StallControl");
+  return "";
+}
+
+StallControl ResolveStallControl(StallControl control, TurbulenceModel model) {
+  if (control != StallControl::kAuto) return control;
+  switch (model) {
+    case TurbulenceModel::kEuler:
+      return StallControl::kOff;
+    case TurbulenceModel::kKEpsilon:
+      return StallControl::kEveryStall;
+    default:
+      return StallControl::kJudged;
+  }
+}
+
 bool CflCeiling::Update(int it, double total) {
   if (it < start_) return false;
   if (total > previous_) ++rises_;
@@ -1021,8 +1058,9 @@ SteadySummary FlowSolver::SolveSteady(const std::function<void(const IterationRe
   double first_total = 0.0;
   double cfl_factor = 1.0, previous_total = 0.0;
   const SolverOptions& o = options_;
+  const StallControl stall = ResolveStallControl(o.stall_control, o.model);
   CflCeiling ceiling(o.cfl_ramp_iterations + 1, o.cfl_start / o.cfl_max,
-                     o.model == TurbulenceModel::kKEpsilon
+                     stall == StallControl::kEveryStall
                          ? CflCeiling::Rule::kEveryStall
                          : CflCeiling::Rule::kOscillatingStallWithUndo);
   for (int it = 1; it <= o.max_iterations; ++it) {
@@ -1058,7 +1096,7 @@ SteadySummary FlowSolver::SolveSteady(const std::function<void(const IterationRe
     else
       cfl_factor = std::min(1.0, 1.05 * cfl_factor);
     previous_total = total;
-    ceiling.Update(it, total);
+    if (stall != StallControl::kOff) ceiling.Update(it, total);
     // Convergence.
     double drop = 0.0;
     for (int e = 0; e < 3; ++e)

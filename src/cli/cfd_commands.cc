@@ -231,6 +231,7 @@ CfdSetup MakeCfdSetup(const config::Case& c) {
   so.cfl_start = std::min(so.cfl_start, k.cfl);
   so.beta = k.beta;
   so.muscl.limiter = ParseLimiter(k.limiter);
+  so.stall_control = cfd::ParseStallControl(k.stall_control, c.source + ":cfd.stall_control");
   so.max_iterations = k.max_iterations;
   so.residual_drop = k.residual_drop;
   so.load_tolerance = k.load_tolerance;
@@ -537,6 +538,7 @@ int CommandCfdPolar(const PolarFlags& f) {
                         {"beta", so.beta},
                         {"cfl", so.cfl_max},
                         {"limiter", k.limiter},
+                        {"stall_control", cfd::ToString(cfd::ResolveStallControl(so.stall_control, so.model))},
                         {"max_iterations", so.max_iterations},
                         {"residual_drop", so.residual_drop},
                         {"load_tolerance", so.load_tolerance},

@@ -72,6 +72,7 @@ const std::vector<Spec>& Specs() {
       {{"cfd.cfl", "-", "largest pseudo-time CFL number", false}, Kind::kNumber, Rule::kPositive, {}},
       {{"cfd.beta", "-", "artificial-compressibility parameter (beta / U^2)", false}, Kind::kNumber, Rule::kPositive, {}},
       {{"cfd.limiter", "", "none | van-albada | van-leer | minmod (MUSCL reconstruction)", false}, Kind::kString, Rule::kAny, {"none", "van-albada", "van-leer", "minmod"}},
+      {{"cfd.stall_control", "", "auto | judged | every-stall | off (CFL ceiling on a stalled residual)", false}, Kind::kString, Rule::kAny, {"auto", "judged", "every-stall", "off"}},
       {{"cfd.max_iterations", "-", "pseudo-time iteration budget per steady point", false}, Kind::kNumber, Rule::kPositive, {}},
       {{"cfd.residual_drop", "-", "convergence: RMS residual drop of every equation", false}, Kind::kNumber, Rule::kPositive, {}},
       {{"cfd.load_tolerance", "-", "convergence: CL, CD, CM change over the last 50 iterations", false}, Kind::kNumber, Rule::kPositive, {}},
@@ -527,6 +528,7 @@ Case ParseCase(const std::string& text, const std::string& source,
   cfd.cfl = p.Number("cfd.cfl", cfd.cfl);
   cfd.beta = p.Number("cfd.beta", cfd.beta);
   cfd.limiter = p.String("cfd.limiter", cfd.limiter);
+  cfd.stall_control = p.String("cfd.stall_control", cfd.stall_control);
   cfd.max_iterations = integer("cfd.max_iterations", cfd.max_iterations, 1, 10000000);
   cfd.residual_drop = p.Number("cfd.residual_drop", cfd.residual_drop);
   if (cfd.residual_drop >= 1.0) {

@@ -8,7 +8,7 @@
 # Usage: studies/cfd-validation/run.sh [--quick] [--keep] [SECTION ...]
 #   SECTION: grid farfield nata nata-ke beta nata-fine (default: all, in that order; out/ is
 #   cleared only when all sections run), and the post-stall sections nata-stall,
-#   nata-fine-polar, nata-stall-fine and nata-fine-euler (only when named: an hour of machine
+#   nata-fine-polar, nata-stall-fine, nata-fine-euler and nata-fine-2 (only when named: an hour of machine
 #   time or more each, nata-fine-euler ~45 min;
 #   tables from stall_report.py in out/stall_tables.md). --quick: the two coarsest 0012 levels, fewer angles and betas, no fine
 #   NATA grid (a few minutes; to check the script, not for the numbers); with nata-stall: SA
@@ -29,9 +29,9 @@ for a in "$@"; do
   case $a in
     --quick) quick=1 ;;
     --keep) keep=1 ;;
-    grid | farfield | nata | nata-ke | beta | nata-fine | nata-stall | nata-fine-polar | nata-stall-fine | nata-fine-euler) sections+=("$a") ;;
+    grid | farfield | nata | nata-ke | beta | nata-fine | nata-stall | nata-fine-polar | nata-stall-fine | nata-fine-euler | nata-fine-2) sections+=("$a") ;;
     *)
-      echo "run.sh: unknown argument '$a' (--quick, grid, farfield, nata, nata-ke, beta, nata-fine, nata-stall, nata-fine-polar, nata-stall-fine, nata-fine-euler)" >&2
+      echo "run.sh: unknown argument '$a' (--quick, grid, farfield, nata, nata-ke, beta, nata-fine, nata-stall, nata-fine-polar, nata-stall-fine, nata-fine-euler, nata-fine-2)" >&2
       exit 2
       ;;
   esac
@@ -212,7 +212,9 @@ for section in "${sections[@]}"; do
       # seed grid itself; 1500 iterations each, steady (a few minutes in all).
       echo "NACA 0015, NATA condition, Euler on finer grids: the steady iteration" >&2
       g6=(--set cfd.ni=600 --set cfd.nj=80 --set cfd.airfoil_cells=400)
-      e=(--model euler --set cfd.max_iterations=1500)
+      # With the stall control of that day (every stall halved; `auto` is off for Euler since
+      # 2026-12-21), so that these runs still show what it did.
+      e=(--model euler --set cfd.max_iterations=1500 --set 'cfd.stall_control="every-stall"')
       polar euler-diag-300x40-a8 --alpha 8 "${e[@]}"
       polar euler-diag-600x80-a8 --alpha 8 "${e[@]}" "${g6[@]}" --set cfd.wall_spacing=5e-5 \
         --set cfd.cfl=50
@@ -238,6 +240,20 @@ for section in "${sections[@]}"; do
       else
         echo "run.sh: build/liblcokit_cfd.a not found: euler_diagnosis skipped" >&2
       fi
+      ;;
+    nata-fine-2)
+      [ $quick = 1 ] && continue
+      # 600 x 80 with the stall control off for Euler (2026-12-21, section 8): Euler's polar
+      # through lco cfd polar (steady, -4 cold, then each angle warm from the last), and k-eps
+      # warm-started from 8 deg up through stall with the short march.
+      fine=(--set cfd.ni=600 --set cfd.nj=80 --set cfd.airfoil_cells=400
+        --set cfd.wall_spacing=5e-5 --set cfd.cfl=50)
+      short=(--set cfd.unsteady_time=20 --set cfd.unsteady_transient=5 --set cfd.unsteady_time_step=0.1)
+      echo "NACA 0015, NATA condition, 600 x 80: Euler polar, k-eps through stall" >&2
+      polar polar-euler-600x80-off --alpha -4:16:4 --model euler "${fine[@]}" \
+        --set cfd.max_iterations=6000
+      stall_polar stall-ke-600x80-warm --alpha 8,12,14,16 --model ke "${fine[@]}" \
+        --set cfd.max_iterations=3000 "${short[@]}"
       ;;
     beta)
       echo "NACA 0015, NATA condition, alpha 4, SA: artificial compressibility beta" >&2

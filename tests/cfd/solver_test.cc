@@ -194,6 +194,31 @@ TEST(CflCeiling, AnOscillationThatConvergesAndTheRampAreLeftAlone) {
   EXPECT_EQ(c.cuts(), 0);
 }
 
+TEST(StallControl, NamesRoundTripAndAutoFollowsWhatEachModelNeeds) {
+  for (StallControl c : {StallControl::kAuto, StallControl::kJudged, StallControl::kEveryStall,
+                         StallControl::kOff})
+    EXPECT_EQ(ParseStallControl(ToString(c)), c);
+  try {
+    ParseStallControl("never", "case.toml:cfd.stall_control");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "case.toml:cfd.stall_control");
+    EXPECT_NE(std::string(e.what()).find("'never'"), std::string::npos) << e.what();
+  }
+  // Measured (CflCeiling's comment): Euler's cold starts on fine grids need no control, k-eps's
+  // steady iterations need the cascade, and the judged rule serves the others.
+  EXPECT_EQ(ResolveStallControl(StallControl::kAuto, TurbulenceModel::kEuler), StallControl::kOff);
+  EXPECT_EQ(ResolveStallControl(StallControl::kAuto, TurbulenceModel::kKEpsilon),
+            StallControl::kEveryStall);
+  for (TurbulenceModel m : {TurbulenceModel::kLaminar, TurbulenceModel::kSpalartAllmaras,
+                            TurbulenceModel::kSst})
+    EXPECT_EQ(ResolveStallControl(StallControl::kAuto, m), StallControl::kJudged);
+  // A choice that is not auto is the user's, for every model.
+  EXPECT_EQ(ResolveStallControl(StallControl::kJudged, TurbulenceModel::kEuler),
+            StallControl::kJudged);
+  EXPECT_EQ(ResolveStallControl(StallControl::kOff, TurbulenceModel::kKEpsilon), StallControl::kOff);
+}
+
 TEST(FlowSolver, UniformFlowHasZeroResidualAwayFromTheWall) {
   // Closed cells and the wake-cut ghosts: a uniform state is an exact discrete solution wherever
   // the wall does not enter the stencil (every cell of the wake columns, and j >= 2).

@@ -544,6 +544,7 @@ TEST_F(Lco, CfdPolarRejectsBadInputWithOneLine) {
   ExpectRejected(polar({"--alpha", "0", "--model", "kw"}), {"--model", "\"kw\"", "sst"}, out);
   ExpectRejected(polar({"--alpha", "0", "--set", "cfd.ni=300.5"}), {"--set cfd.ni", "300.5"}, out);
   ExpectRejected(polar({"--alpha", "0", "--set", "cfd.limiter=superbee"}), {"--set cfd.limiter", "\"superbee\""}, out);
+  ExpectRejected(polar({"--alpha", "0", "--set", "cfd.stall_control=\"never\""}), {"--set cfd.stall_control", "\"never\""}, out);
   ExpectRejected(polar({"--alpha", "0", "--set", "cfd.residual_drop=2"}), {"--set cfd.residual_drop", "2"}, out);
   ExpectRejected(polar({"--alpha", "0", "--set", "cfd.cfl=-5"}), {"--set cfd.cfl", "-5"}, out);
   ExpectRejected(polar({"--alpha", "0", "--set", "cfd.airfoil_cells=301"}), {"--set cfd.airfoil_cells", "301"}, out);

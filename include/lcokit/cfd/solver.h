@@ -66,6 +66,21 @@ struct FlowConditions {
   Eigen::Vector2d moment_reference = {0.25, 0.0};
 };
 
+// How the steady iterations' CFL ceiling answers a stalled residual (CflCeiling below).
+enum class StallControl {
+  kAuto,        // By model, from what each needs (measured; CflCeiling's comment): kOff for Euler,
+                // kEveryStall for k-eps, kJudged for laminar, SA and SST.
+  kJudged,      // An oscillating stall halves the ceiling; a cut that does not ease it is undone.
+  kEveryStall,  // Every stall halves the ceiling, down to cfl_start; nothing is undone.
+  kOff,         // The ceiling stays at cfl_max (the back-off on a residual jump still acts).
+};
+// "auto", "judged", "every-stall", "off"; anything else throws InputError(where, ...).
+StallControl ParseStallControl(const std::string& name,
+                               const std::string& where = "stall_control");
+std::string ToString(StallControl control);  // The names ParseStallControl accepts.
+// kAuto made concrete for `model`; any other value is returned as it is.
+StallControl ResolveStallControl(StallControl control, TurbulenceModel model);
+
 struct SolverOptions {
   TurbulenceModel model = TurbulenceModel::kSpalartAllmaras;
   // Artificial-compressibility parameter (nondimensional, beta / U_inf^2). The converged
@@ -80,6 +95,7 @@ struct SolverOptions {
   double cfl_start = 5.0;                // Pseudo-time CFL at iteration 1.
   double cfl_max = 200.0;                // Reached geometrically by cfl_ramp_iterations.
   int cfl_ramp_iterations = 100;
+  StallControl stall_control = StallControl::kAuto;
   double turbulence_cfl_factor = 1.0;  // CFL of the turbulence equations relative to the mean flow.
   int linear_sweeps = 2;               // Symmetric line Gauss-Seidel sweeps per iteration.
   int max_iterations = 3000;
@@ -146,8 +162,14 @@ struct IterationRecord {
 // iterations need the cascade down to CFL 5 (seed grid, 6 deg: converged in 2987 iterations at
 // CFL 5; with the new rule the first halving was undone and the point oscillated at CFL 200
 // with CL 0.69 instead of 0.615, and at 12-16 deg the steady iterates became meaningless: CD
-// 0.13-0.48). A controller that also raises the ceiling again when the residual is calm would
-// serve both; not done.
+// 0.13-0.48). Euler has no stall control (StallControl::kAuto): on the seed grid it never
+// acts (every Euler point of the -4..20 deg polar converges or diverges before its first
+// window ends), and on finer grids (450 x 60, 600 x 80) it defeated every cold start. The
+// impulsive start leaves separated fluid that only convection removes, for 1200-4400
+// iterations at CFL 50. The control read that as a stall and cut the CFL to 5-12.5, where the
+// wash-out takes 4-10 times longer. 600 x 80 at 8 deg: not converged in 5000 iterations with
+// the control, converged in 3622 without it. A controller that also raises the ceiling again
+// when the residual is calm might serve every model with one rule; not done.
 class CflCeiling {
  public:
   static constexpr int kWindow = 100;

@@ -51,6 +51,7 @@ struct CfdSettings {
   double cfl = 200.0;
   double beta = 5.0;
   std::string limiter = "none";  // none | van-albada | van-leer | minmod.
+  std::string stall_control = "auto";  // auto | judged | every-stall | off (cfd/solver.h).
   int max_iterations = 3000;
   double residual_drop = 1e-6;
   double load_tolerance = 1e-5;
