@@ -337,22 +337,46 @@ int CommandCfdPolar(const PolarFlags& f) {
     fc.alpha_deg = alphas[n];
     fc.reynolds = re;
     fc.moment_reference = {k.moment_reference, 0.0};
-    auto solver = std::make_unique<cfd::FlowSolver>(grid, chord, fc, so);
     // Warm start from the previous angle if it converged (far fewer iterations along a polar).
-    if (previous && !f.cold_start) solver->CopyStateFrom(*previous);
+    auto start_solver = [&](const cfd::SolverOptions& options) {
+      auto out = std::make_unique<cfd::FlowSolver>(grid, chord, fc, options);
+      if (previous && !f.cold_start) out->CopyStateFrom(*previous);
+      return out;
+    };
+    auto solver = start_solver(so);
     // Progress within the angle: 0.8 at the expected iteration count (600, then the mean of the
     // steady angles so far), then on towards 1 without reaching it, so that a slow point does
     // not show 100 % and an ETA of 0 s for most of its iterations (it did until 2026-12-14).
     const double expected = std::clamp(
         steady_angles > 0 ? steady_iterations / steady_angles : 600.0, 1.0,
         static_cast<double>(so.max_iterations));
-    const cfd::SteadySummary s = solver->SolveSteady([&](const cfd::IterationRecord& r) {
-      const double it = r.iteration;
-      const double within = it <= expected ? 0.8 * it / expected : 1.0 - 0.2 * expected / it;
-      progress.Update(
-          (n + within) / alphas.size(),
-          fmt::format("alpha {:g} deg, iteration {}, CL {:.4f}", alphas[n], r.iteration, r.cl));
-    });
+    auto solve = [&](cfd::FlowSolver& flow) {
+      return flow.SolveSteady([&](const cfd::IterationRecord& r) {
+        const double it = r.iteration;
+        const double within = it <= expected ? 0.8 * it / expected : 1.0 - 0.2 * expected / it;
+        progress.Update(
+            (n + within) / alphas.size(),
+            fmt::format("alpha {:g} deg, iteration {}, CL {:.4f}", alphas[n], r.iteration, r.cl));
+      });
+    };
+    cfd::SteadySummary s = solve(*solver);
+    // A point that diverges is retried once, from the same start, at a quarter of the CFL: the
+    // seed grid's Euler 16 and 20 deg diverge at CFL 200 and converge at 50, to the flows the
+    // time-accurate fallback found (studies/cfd-validation/RESULTS.md, problem 15).
+    cfd::SolverOptions used = so;
+    double retried_cfl = 0.0;
+    if (s.status == cfd::SteadySummary::Status::kDiverged && so.cfl_max > so.cfl_start) {
+      used.cfl_max = std::max(so.cfl_start, 0.25 * so.cfl_max);
+      retried_cfl = used.cfl_max;
+      std::cerr << fmt::format("WARNING:   alpha {:g} deg: {}; retrying at CFL {:g}\n", alphas[n],
+                               s.message, used.cfl_max);
+      const cfd::SteadySummary first = s;
+      solver = start_solver(used);
+      s = solve(*solver);
+      s.seconds += first.seconds;
+      s.message = fmt::format("{} (at CFL {:g}, after diverging at CFL {:g}, iteration {})",
+                              s.message, used.cfl_max, so.cfl_max, first.iterations);
+    }
     const bool converged = s.status == cfd::SteadySummary::Status::kConverged;
     steady_iterations += s.iterations;
     ++steady_angles;
@@ -369,7 +393,7 @@ int CommandCfdPolar(const PolarFlags& f) {
     cfd::WallDistribution mean_wall;
     std::string start;
     if (!converged && fallback) {
-      marched = std::make_unique<cfd::FlowSolver>(grid, chord, fc, so);
+      marched = std::make_unique<cfd::FlowSolver>(grid, chord, fc, used);
       if (s.status != cfd::SteadySummary::Status::kDiverged) {
         marched->CopyStateFrom(*solver);
         start = "the steady iterate";
@@ -476,6 +500,7 @@ int CommandCfdPolar(const PolarFlags& f) {
                             {"residual_drop", s.residual_drop},
                             {"seconds", seconds},
                             {"message", u ? u->message : s.message},
+                            {"retried_at_cfl", retried_cfl},  // 0: not retried.
                             {"flow_file", "flow_" + tag + ".vtk"},
                             {"wall_file", "wall_" + tag + ".csv"}};
     if (u) {

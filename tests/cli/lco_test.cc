@@ -460,6 +460,34 @@ TEST_F(Lco, CfdPolarWritesThePolarAndOneFlowFilePerAngle) {
   ExpectNoTemporaries(out);
 }
 
+TEST_F(Lco, CfdPolarRetriesADivergedPointAtAQuarterOfTheCfl) {
+  // Euler, 16 deg, 200 x 30 cells: at CFL 800 the iteration blows up at the trailing edge
+  // (measured: iteration 112); at CFL 200 it converges (845 iterations). The retry starts from
+  // the same state as a run at CFL 200 does, so it must give that run's point exactly.
+  auto polar = [&](const std::string& cfl, const fs::path& out) {
+    return Run({"cfd", "polar", "models/nata.toml", "--alpha", "16", "--model", "euler", "--set",
+                "cfd.ni=200", "--set", "cfd.nj=30", "--set", "cfd.airfoil_cells=140", "--set",
+                "cfd.cfl=" + cfl, "--set", "cfd.max_iterations=2000", "--no-unsteady-fallback",
+                "--no-plots", "--out", out.string()});
+  };
+  const Result r = polar("800", tmp_ / "high");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_PRED2(Contains, r.err, "diverged at iteration");
+  EXPECT_PRED2(Contains, r.err, "retrying at CFL 200");
+  const nlohmann::json p = nlohmann::json::parse(ReadFile(tmp_ / "high" / "polar.json"))["points"][0];
+  EXPECT_TRUE(p["converged"].get<bool>()) << p["message"];
+  EXPECT_EQ(p["retried_at_cfl"].get<double>(), 200.0);
+  EXPECT_PRED2(Contains, p["message"].get<std::string>(), "after diverging at CFL 800");
+  ASSERT_EQ(polar("200", tmp_ / "direct").code, 0);
+  const nlohmann::json d = nlohmann::json::parse(ReadFile(tmp_ / "direct" / "polar.json"))["points"][0];
+  EXPECT_EQ(d["retried_at_cfl"].get<double>(), 0.0);
+  EXPECT_EQ(p["iterations"], d["iterations"]);
+  for (const char* c : {"cl", "cd", "cm"}) EXPECT_EQ(p[c].get<double>(), d[c].get<double>()) << c;
+  // Attached inviscid flow: about 2 pi alpha, raised by thickness (the 300 x 40 seed grid: 1.939).
+  EXPECT_NEAR(p["cl"].get<double>(), 1.93, 0.03);
+  ExpectNoTemporaries(tmp_ / "high");
+}
+
 TEST_F(Lco, CfdPolarComputesAPointPastStallTimeAccurately) {
   // Laminar NACA 0015 at 20 deg, Re 2.55e5, on a coarse grid: massively separated, the steady
   // iterations do not converge (200 here) and the time-accurate march sheds vortices (measured:
