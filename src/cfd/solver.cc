@@ -73,6 +73,11 @@ FlowSolver::FlowSolver(const StructuredGrid& grid, double chord, const FlowCondi
   // Small grids on one thread: below ~5000 cells the fork-join of the parallel loops costs more
   // than the work, and spinning waits hurt badly on a busy machine.
   if (ni_ * nj_ < 5000) options_.threads = 1;
+#ifdef _OPENMP
+  // OMP_NUM_THREADS (or omp_set_num_threads) is a cap: the loops' num_threads clauses would
+  // override it. Until 2026-12-21 they did: runs "on one thread" used two.
+  options_.threads = std::min(options_.threads, std::max(1, omp_get_max_threads()));
+#endif
   LCOKIT_CHECK_MSG(chord > 0.0, "chord must be positive");
   if (!(conditions.reynolds > 0.0) || !std::isfinite(conditions.reynolds))
     throw InputError("flow.reynolds",

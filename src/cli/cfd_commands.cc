@@ -328,6 +328,7 @@ int CommandCfdPolar(const PolarFlags& f) {
       "frequency_hz,strouhal,cl_half_difference,cd_half_difference,cm_half_difference,"
       "physical_steps,inner_iterations_mean\n";
   std::unique_ptr<cfd::FlowSolver> previous;
+  int threads = 0;  // What the solver uses (SolverOptions::threads, capped by OMP_NUM_THREADS).
   int failed = 0, unsteady_points = 0, converged_points = 0;
   double steady_iterations = 0.0, steady_angles = 0.0;
   std::vector<std::string> tags, unsteady_tags;
@@ -344,6 +345,7 @@ int CommandCfdPolar(const PolarFlags& f) {
       return out;
     };
     auto solver = start_solver(so);
+    threads = solver->options().threads;
     // Progress within the angle: 0.8 at the expected iteration count (600, then the mean of the
     // steady angles so far), then on towards 1 without reaching it, so that a slow point does
     // not show 100 % and an ETA of 0 s for most of its iterations (it did until 2026-12-14).
@@ -563,6 +565,7 @@ int CommandCfdPolar(const PolarFlags& f) {
                         {"beta", so.beta},
                         {"cfl", so.cfl_max},
                         {"limiter", k.limiter},
+                        {"threads", threads},
                         {"stall_control", cfd::ToString(cfd::ResolveStallControl(so.stall_control, so.model))},
                         {"max_iterations", so.max_iterations},
                         {"residual_drop", so.residual_drop},

@@ -126,12 +126,17 @@ class Lco : public ::testing::Test {
   }
 
   // Runs `lco ARGS...` from the repository root with stdout and stderr captured to files.
-  Result Run(const std::vector<std::string>& args) const {
+  // `env`: assignments put before the command, e.g. "OMP_NUM_THREADS=1".
+  Result Run(const std::vector<std::string>& args, const std::string& env = "") const {
     // Appended piece by piece (GCC 12 warns falsely, -Wrestrict, on " " + std::string).
     const fs::path out = tmp_ / "io" / "stdout", err = tmp_ / "io" / "stderr";
     std::string command = "cd ";
     command += Quote(kSourceDir.string());
     command += " && ";
+    if (!env.empty()) {
+      command += env;
+      command += ' ';
+    }
     command += Quote(kBinary);
     for (const auto& a : args) {
       command += ' ';
@@ -486,6 +491,21 @@ TEST_F(Lco, CfdPolarRetriesADivergedPointAtAQuarterOfTheCfl) {
   // Attached inviscid flow: about 2 pi alpha, raised by thickness (the 300 x 40 seed grid: 1.939).
   EXPECT_NEAR(p["cl"].get<double>(), 1.93, 0.03);
   ExpectNoTemporaries(tmp_ / "high");
+}
+
+TEST_F(Lco, CfdPolarHonoursOmpNumThreads) {
+  // The seed grid (12000 cells) runs on two threads unless OMP_NUM_THREADS caps it; the loops'
+  // num_threads clauses used to override the variable. Five iterations: not converged (exit 1).
+  for (const char* env : {"OMP_NUM_THREADS=1", "OMP_NUM_THREADS=2"}) {
+    const fs::path out = tmp_ / env;
+    const Result r = Run({"cfd", "polar", "models/nata.toml", "--alpha", "4", "--model", "euler",
+                          "--set", "cfd.max_iterations=5", "--no-unsteady-fallback", "--no-plots",
+                          "--out", out.string()},
+                         env);
+    ASSERT_EQ(r.code, 1) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(ReadFile(out / "polar.json"));
+    EXPECT_EQ(j["solver"]["threads"].get<int>(), env[16] - '0') << env;
+  }
 }
 
 TEST_F(Lco, CfdPolarComputesAPointPastStallTimeAccurately) {
