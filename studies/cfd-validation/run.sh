@@ -243,17 +243,26 @@ for section in "${sections[@]}"; do
       ;;
     nata-fine-2)
       [ $quick = 1 ] && continue
-      # 600 x 80 with the stall control off for Euler (2026-12-21, section 8): Euler's polar
-      # through lco cfd polar (steady, -4 cold, then each angle warm from the last), and k-eps
-      # warm-started from 8 deg up through stall with the short march.
-      fine=(--set cfd.ni=600 --set cfd.nj=80 --set cfd.airfoil_cells=400
-        --set cfd.wall_spacing=5e-5 --set cfd.cfl=50)
+      # Section 8 (2026-12-21), about 2.5 hours: Euler's polar on 600 x 80 through lco cfd
+      # polar (stall control off for Euler; -4 cold, then each angle warm from the last); seed-grid
+      # Euler at CFL 50 past 12 deg; k-eps at a fixed CFL 5 from 8 deg through stall with the
+      # short march (at CFL 50 its 12 deg steady iteration blows up: problem 17); SST 16 and 20
+      # deg cold with a 40 c/U march.
+      g6=(--set cfd.ni=600 --set cfd.nj=80 --set cfd.airfoil_cells=400 --set cfd.wall_spacing=5e-5)
       short=(--set cfd.unsteady_time=20 --set cfd.unsteady_transient=5 --set cfd.unsteady_time_step=0.1)
-      echo "NACA 0015, NATA condition, 600 x 80: Euler polar, k-eps through stall" >&2
-      polar polar-euler-600x80-off --alpha -4:16:4 --model euler "${fine[@]}" \
+      echo "NACA 0015, NATA condition: Euler on 600 x 80 and past 12 deg, k-eps and SST through stall" >&2
+      polar polar-euler-600x80-off --alpha -4:16:4 --model euler "${g6[@]}" --set cfd.cfl=50 \
         --set cfd.max_iterations=6000
-      stall_polar stall-ke-600x80-warm --alpha 8,12,14,16 --model ke "${fine[@]}" \
-        --set cfd.max_iterations=3000 "${short[@]}"
+      polar nata-euler-300x40-retry --alpha -4:20:4 --model euler --set cfd.max_iterations=3000
+      polar nata-euler-300x40-cfl50 --alpha 12,16,20 --model euler --set cfd.cfl=50 \
+        --set cfd.max_iterations=6000
+      stall_polar stall-ke-600x80-cfl5 --alpha 8,12,14,16 --model ke "${g6[@]}" --set cfd.cfl=5 \
+        --set cfd.max_iterations=4000 "${short[@]}"
+      stall_polar stall-ke-600x80-cfl5-b --alpha 16,18,20 --model ke "${g6[@]}" --set cfd.cfl=5 \
+        --set cfd.max_iterations=4000 "${short[@]}"
+      stall_polar stall-sst-600x80-long --alpha 16,20 --model sst "${g6[@]}" --set cfd.cfl=50 \
+        --set cfd.max_iterations=3000 --set cfd.unsteady_time=40 --set cfd.unsteady_transient=10 \
+        --set cfd.unsteady_time_step=0.1
       ;;
     beta)
       echo "NACA 0015, NATA condition, alpha 4, SA: artificial compressibility beta" >&2
