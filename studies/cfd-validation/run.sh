@@ -263,6 +263,9 @@ for section in "${sections[@]}"; do
       stall_polar stall-sst-600x80-long --alpha 16,20 --model sst "${g6[@]}" --set cfd.cfl=50 \
         --set cfd.max_iterations=3000 --set cfd.unsteady_time=40 --set cfd.unsteady_transient=10 \
         --set cfd.unsteady_time_step=0.1
+      stall_polar stall-sst-600x80-1416 --alpha 14,16 --model sst "${g6[@]}" --set cfd.cfl=50 \
+        --set cfd.max_iterations=3000 --set cfd.unsteady_time=40 --set cfd.unsteady_transient=10 \
+        --set cfd.unsteady_time_step=0.1
       ;;
     beta)
       echo "NACA 0015, NATA condition, alpha 4, SA: artificial compressibility beta" >&2
