@@ -1024,8 +1024,13 @@ StallControl ResolveStallControl(StallControl control, TurbulenceModel model) {
   }
 }
 
+CflCeiling::CflCeiling(int start, double min_factor, StallControl rule)
+    : start_(start), min_factor_(min_factor), rule_(rule) {
+  LCOKIT_CHECK_MSG(rule != StallControl::kAuto, "CflCeiling needs a resolved StallControl");
+}
+
 bool CflCeiling::Update(int it, double total) {
-  if (it < start_) return false;
+  if (it < start_ || rule_ == StallControl::kOff) return false;
   if (total > previous_) ++rises_;
   previous_ = total;
   window_min_ = std::min(window_min_, total);
@@ -1034,7 +1039,7 @@ bool CflCeiling::Update(int it, double total) {
   const double ratio = std::isfinite(previous_window_min_) ? window_min_ / previous_window_min_
                                                             : 0.0;
   const bool stalled = ratio > 0.7;
-  const bool every_stall = rule_ == Rule::kEveryStall;
+  const bool every_stall = rule_ == StallControl::kEveryStall;
   const bool oscillating = every_stall || rises_ >= kWindow / 10;
   previous_window_min_ = window_min_;
   window_min_ = std::numeric_limits<double>::infinity();
@@ -1063,11 +1068,8 @@ SteadySummary FlowSolver::SolveSteady(const std::function<void(const IterationRe
   double first_total = 0.0;
   double cfl_factor = 1.0, previous_total = 0.0;
   const SolverOptions& o = options_;
-  const StallControl stall = ResolveStallControl(o.stall_control, o.model);
   CflCeiling ceiling(o.cfl_ramp_iterations + 1, o.cfl_start / o.cfl_max,
-                     stall == StallControl::kEveryStall
-                         ? CflCeiling::Rule::kEveryStall
-                         : CflCeiling::Rule::kOscillatingStallWithUndo);
+                     ResolveStallControl(o.stall_control, o.model));
   for (int it = 1; it <= o.max_iterations; ++it) {
     const double ramp = std::min(1.0, (it - 1.0) / o.cfl_ramp_iterations);
     const double cfl = std::max(
@@ -1101,7 +1103,7 @@ SteadySummary FlowSolver::SolveSteady(const std::function<void(const IterationRe
     else
       cfl_factor = std::min(1.0, 1.05 * cfl_factor);
     previous_total = total;
-    if (stall != StallControl::kOff) ceiling.Update(it, total);
+    ceiling.Update(it, total);
     // Convergence.
     double drop = 0.0;
     for (int e = 0; e < 3; ++e)

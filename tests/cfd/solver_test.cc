@@ -171,7 +171,7 @@ TEST(CflCeiling, KEpsilonsRuleHalvesEveryStallAndUndoesNothing) {
   // The rule before 2026-12-14, kept for k-eps: the slow steady decrease and the useless cut of
   // the tests above are both halved, window by window, down to the floor.
   for (bool oscillating : {false, true}) {
-    CflCeiling c(kStart, kFloor, CflCeiling::Rule::kEveryStall);
+    CflCeiling c(kStart, kFloor, StallControl::kEveryStall);
     double r = 1.0;
     std::vector<int> cut_at;
     for (int it = 1; it <= 3000; ++it, r *= 0.999)
@@ -180,6 +180,14 @@ TEST(CflCeiling, KEpsilonsRuleHalvesEveryStallAndUndoesNothing) {
     EXPECT_EQ(c.undone(), 0);
     EXPECT_DOUBLE_EQ(c.factor(), 1.0 / 64.0);
   }
+}
+
+TEST(CflCeiling, OffNeverMovesTheCeiling) {
+  // The stall that the judged rule cuts at iteration 300 (ACutThatEndsTheStallIsKept).
+  CflCeiling c(kStart, kFloor, StallControl::kOff);
+  EXPECT_TRUE(Drive(&c, [](double f) { return f < 1.0 ? 0.05 : 1.0; }).empty());
+  EXPECT_EQ(c.cuts(), 0);
+  EXPECT_EQ(c.factor(), 1.0);
 }
 
 TEST(CflCeiling, AnOscillationThatConvergesAndTheRampAreLeftAlone) {

@@ -173,10 +173,10 @@ struct IterationRecord {
 class CflCeiling {
  public:
   static constexpr int kWindow = 100;
-  enum class Rule { kOscillatingStallWithUndo, kEveryStall };
-  // `start`: the first iteration watched (after the ramp); `min_factor`: the ceiling's floor.
-  CflCeiling(int start, double min_factor, Rule rule = Rule::kOscillatingStallWithUndo)
-      : start_(start), min_factor_(min_factor), rule_(rule) {}
+  // `start`: the first iteration watched (after the ramp); `min_factor`: the ceiling's floor;
+  // `rule`: kJudged, kEveryStall or kOff (the ceiling never moves), not kAuto
+  // (ResolveStallControl first).
+  CflCeiling(int start, double min_factor, StallControl rule = StallControl::kJudged);
   // Feeds iteration `it`'s residual (the sum of the mean-flow RMS residuals); true when the
   // ceiling has just been halved.
   bool Update(int it, double total);
@@ -187,7 +187,7 @@ class CflCeiling {
  private:
   int start_;
   double min_factor_;
-  Rule rule_;
+  StallControl rule_;
   double factor_ = 1.0;
   int cuts_ = 0, undone_ = 0, rises_ = 0;
   bool pending_ = false;        // A cut at the end of the last window, to be judged.
