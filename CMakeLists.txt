@@ -31,7 +31,7 @@ add_library(lcokit_warnings INTERFACE)
 target_compile_options(lcokit_warnings INTERFACE -Wall -Wextra)
 
 # One module = one folder = one target = one namespace. Dependencies point one way:
-#   core -> structure, aero, cfd, continuation, fit
+#   core -> structure, aero (analytic models and identified ROMs), cfd, continuation, fit
 #   structure, aero, cfd -> coupling -> march -> hb (with continuation)
 #   march, coupling, cfd -> config (the case file and the Options it gives)
 #   config, march -> rom (training datasets, excitation design, importers, campaigns, ROMs)
@@ -49,7 +49,7 @@ endfunction()
 lcokit_module(core DEPS Eigen3::Eigen Ceres::ceres fmt::fmt)
 target_compile_definitions(lcokit_core PRIVATE LCOKIT_VERSION="${PROJECT_VERSION}")
 lcokit_module(structure DEPS lcokit::core)
-lcokit_module(aero DEPS lcokit::core)
+lcokit_module(aero DEPS lcokit::core nlohmann_json::nlohmann_json)
 lcokit_module(cfd DEPS lcokit::core PRIVATE_DEPS OpenMP::OpenMP_CXX PkgConfig::FFTW3)
 lcokit_module(coupling DEPS lcokit::structure lcokit::aero lcokit::cfd)
 lcokit_module(march DEPS lcokit::coupling
