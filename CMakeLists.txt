@@ -62,7 +62,7 @@ lcokit_module(config DEPS lcokit::march lcokit::coupling lcokit::cfd
   PRIVATE_DEPS tomlplusplus::tomlplusplus)
 lcokit_module(fit DEPS lcokit::core PRIVATE_DEPS Ceres::ceres NLopt::nlopt)
 lcokit_module(rom DEPS lcokit::config lcokit::march nlohmann_json::nlohmann_json
-  PRIVATE_DEPS PkgConfig::FFTW3 tomlplusplus::tomlplusplus)
+  PRIVATE_DEPS PkgConfig::FFTW3 tomlplusplus::tomlplusplus NLopt::nlopt)
 lcokit_module(io DEPS lcokit::config lcokit::hb lcokit::fit lcokit::rom nlohmann_json::nlohmann_json)
 lcokit_module(cli DEPS lcokit::io PRIVATE_DEPS CLI11::CLI11)
 

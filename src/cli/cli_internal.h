@@ -67,5 +67,6 @@ void AddTrainCommands(CLI::App& app, int* exit_code);    // train.cc (lco train 
 void AddTrainDesignCommand(CLI::App* train, int* exit_code);  // train_design.cc
 void AddTrainRunCommand(CLI::App* train, int* exit_code);     // train_run.cc
 void AddTrainImportCommand(CLI::App* train, int* exit_code);  // train_import.cc
+void AddRomCommands(CLI::App& app, int* exit_code);      // rom.cc (lco rom fit, validate, info)
 
 }  // namespace lcokit::cli

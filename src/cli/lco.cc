@@ -69,6 +69,7 @@ int Main(int argc, char** argv) {
   AddCfdCommands(app, &exit_code);
   AddCoupleCommand(app, &exit_code);
   AddTrainCommands(app, &exit_code);
+  AddRomCommands(app, &exit_code);
   CheckCommandName(app, argc, argv);
   try {
     app.parse(argc, argv);
