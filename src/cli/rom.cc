@@ -40,6 +40,8 @@ int CommandRomFit(const FitFlags& f) {
   }
   o.max_order = f.max_order;
   o.allow_mixed_models = f.allow_mixed_models;
+  o.pass_nrmse_cl = f.marks.max_nrmse_cl;
+  o.pass_nrmse_cm = f.marks.max_nrmse_cm;
   o.Validate();
   // A campaign folder gives its training records; its validation records are held out.
   std::vector<rom::Dataset> training = rom::ReadDatasets(Paths(f.datasets), "training");

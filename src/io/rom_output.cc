@@ -151,7 +151,7 @@ void WriteResidualSpectra(const OutputFolder& out, const std::vector<rom::RomPre
   RunGnuplot(out.path(), g, {"residual_spectra.png"});
 }
 
-std::string Percent(double x) { return x < 0.0 ? "-" : fmt::format("{:.3f} %", 100.0 * x); }
+std::string Percent(double x) { return x < 0.0 ? "-" : fmt::format("{:.3g} %", 100.0 * x); }
 
 }  // namespace
 

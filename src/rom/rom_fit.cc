@@ -76,6 +76,8 @@ void RomFitOptions::Validate() const {
   if (order < 0 || order > 8) throw InputError("--order", fmt::format("{} is not in 1..8 (or auto)", order));
   if (max_order < 1 || max_order > 8) throw InputError("--max-order", fmt::format("{} is not in 1..8", max_order));
   if (max_iterations < 1) throw InputError("--max-iterations", "must be at least 1");
+  if (!(pass_nrmse_cl > 0.0)) throw InputError("--max-nrmse-cl", fmt::format("{} is not positive", pass_nrmse_cl));
+  if (!(pass_nrmse_cm > 0.0)) throw InputError("--max-nrmse-cm", fmt::format("{} is not positive", pass_nrmse_cm));
 }
 
 namespace {
@@ -226,7 +228,8 @@ Solved Refine(const Data& data, const Shape& shape, const RomParameters& start, 
   ceres::Solver::Options o;
   o.linear_solver_type = ceres::DENSE_QR;
   o.max_num_iterations = max_iterations;
-  o.function_tolerance = 1e-10;
+  o.function_tolerance = 1e-8;  // Relative change of the cost per iteration (Ceres: 1e-6).
+  // Stricter stops crawl to the iteration limit on RANS records, whose optimum is flat.
   o.gradient_tolerance = 1e-10;
   o.parameter_tolerance = 1e-10;
   o.num_threads = 1;
@@ -496,14 +499,16 @@ RomCandidate Evaluate(const Data& data, const Shape& shape, const Solved& s) {
 }
 
 // The chosen candidate among `cands[from..]`.
-std::size_t Choose(const std::vector<RomCandidate>& cands, std::size_t from, bool holdout) {
+std::size_t Choose(const std::vector<RomCandidate>& cands, std::size_t from, bool holdout, const RomFitOptions& o) {
   std::size_t best = from;
   if (!holdout) {
     for (std::size_t i = from; i < cands.size(); ++i)
       if (cands[i].bic < cands[best].bic) best = i;
     return best;
   }
-  auto score = [](const RomCandidate& c) { return 0.5 * (c.holdout_nrmse_cl + c.holdout_nrmse_cm); };
+  auto score = [&](const RomCandidate& c) {
+    return c.holdout_nrmse_cl / o.pass_nrmse_cl + c.holdout_nrmse_cm / o.pass_nrmse_cm;
+  };
   for (std::size_t i = from; i < cands.size(); ++i)
     if (score(cands[i]) < score(cands[best])) best = i;
   std::size_t chosen = best;
@@ -601,7 +606,7 @@ RomFitSummary FitRom(const std::vector<Dataset>& training, const std::vector<Dat
     out.candidates.push_back(Evaluate(data, shape, solved.back()));
     ++step;
   }
-  std::size_t chosen = Choose(out.candidates, 0, use_holdout);
+  std::size_t chosen = Choose(out.candidates, 0, use_holdout, o);
   Shape chosen_shape;
   chosen_shape.order = out.candidates[chosen].order;
   if (o.structure == RomStructure::kNonlinear) {
@@ -626,7 +631,7 @@ RomFitSummary FitRom(const std::vector<Dataset>& training, const std::vector<Dat
         ++step;
       }
     }
-    chosen = Choose(out.candidates, first, use_holdout);
+    chosen = Choose(out.candidates, first, use_holdout, o);
     chosen_shape = shapes[chosen - first];
   }
   out.candidates[chosen].chosen = true;

@@ -15,9 +15,9 @@
 //     CL and CM residuals are scaled by the training data's RMS so both outputs count.
 //  4. Candidates are compared after at most 60 iterations, the chosen one is solved to the end.
 //     Order (1..max_order, or the one asked) and the nonlinear terms (each subset of {phi^3,
-//     phi^5} for CL and for CM) are chosen on the held-out records when there are any (the
-//     smallest model within 2 % of the best held-out error), else by the Bayesian information
-//     criterion on the training residuals.
+//     phi^5} for CL and for CM) are chosen on the held-out records when there are any (by the
+//     sum of their NRMSEs over the pass marks; the smallest model within 2 % of the best), else
+//     by the Bayesian information criterion on the training residuals.
 //  5. The covariance of the parameters: Ceres's (J^T J)^-1 at the optimum times the residual
 //     variance. The residuals of neighbouring samples are correlated, so these standard errors
 //     are optimistic; they rank parameters, they do not bound them.
@@ -52,6 +52,9 @@ struct RomFitOptions {
   int max_order = 4;
   bool allow_mixed_models = false;  // Records of different flow models in one fit.
   int max_iterations = 200;         // Of each Ceres solve.
+  // The pass marks of held-out records (NRMSE of CL, CM): the selection minimises the sum of the
+  // held-out NRMSEs over them.
+  double pass_nrmse_cl = 0.02, pass_nrmse_cm = 0.05;
   std::function<void(double fraction, const std::string& detail)> progress;
   void Validate() const;  // InputError naming the option.
 };
