@@ -7,7 +7,7 @@
 # Usage: studies/nata-rans/run.sh [--jobs N] [--t-end S] [NAME ...]
 #   NAME: u12 u14 u16 u18 u20 qs18 theo18 linear18 coulomb18 none18 euler18 (the paper's
 #   release), big12 big14 big16 big17 big18 big20 big22 big26 bigqs18 bigeuler18 (released at
-#   0.2 rad), near16.25 near16.5 (released at 0.11 rad) (default: all but big22 big26 near*)
+#   0.2 rad), near16.25 near16.5 (released at 0.2 rad too) (default: all but big22 big26 near*)
 # Each run writes studies/nata-rans/out/NAME/ (history.csv, coupling.csv, summary.json, plots) and
 # is skipped if its summary exists; a run killed half way resumes from its checkpoint.
 # Then studies/nata-rans/tables.py prints the tables of RESULTS.md.
@@ -45,9 +45,10 @@ args_of() {
     euler18) echo "--velocity 18 --model euler" ;;
     # A large release (pitch 0.2 rad): the LCO branch beyond the basin of the equilibrium.
     big12|big14|big16|big17|big18|big20|big22|big26) echo "--velocity ${1#big} --model sa --h0 0 --alpha0 0.2" ;;
-    # Near the onset, released close to the predicted LCO (pitch 0.11 rad) so that a persisting
-    # cycle is told from a slowly decaying one within the run (issue "identified ROM").
-    near16.25|near16.5) echo "--velocity ${1#near} --model sa --h0 0 --alpha0 0.11" ;;
+    # Near the onset (issue "identified ROM"): as big*, 16.25 and 16.5 m/s. (A release at 0.11 rad
+    # decays at both with RANS as with the ROM, which does so up to 17 m/s: inside the basin of
+    # the equilibrium, it tells nothing of the fold.)
+    near16.25|near16.5) echo "--velocity ${1#near} --model sa --h0 0 --alpha0 0.2" ;;
     bigqs18) echo "--velocity 18 --model quasi-steady --h0 0 --alpha0 0.2" ;;
     bigeuler18) echo "--velocity 18 --model euler --h0 0 --alpha0 0.2" ;;
     *) echo "unknown run $1" >&2; exit 2 ;;
