@@ -267,6 +267,10 @@ LcoAnalysis AnalyzeLcoCore(const History& hist, bool diverged, const LcoAnalysis
 LcoAnalysis AnalyzeLco(const History& hist, bool diverged, const LcoAnalysisOptions& options) {
   options.Validate();
   LcoAnalysis r = AnalyzeLcoCore(hist, diverged, options);
+  for (std::size_t k = 0; k < hist.size(); ++k) {
+    r.pitch_peak = std::max(r.pitch_peak, std::abs(hist.alpha[k]));
+    r.plunge_peak = std::max(r.plunge_peak, std::abs(hist.h[k]));
+  }
   // Without a settled LCO there is no measurement window: the spectra of the second half of
   // the record are still what an engineer looks at (a decaying response's frequency content).
   const std::size_t n = hist.size();

@@ -65,6 +65,9 @@ struct LcoAnalysis {
   double frequency_hz = 0.0;           // From zero crossings.
   double frequency_psd_hz = 0.0;       // From the pitch PSD peak.
   double growth_per_cycle = 0.0;       // Relative pitch-amplitude change per cycle at the end.
+  // The largest |alpha| (rad) and |h| (m) of the whole record, the release included (what a
+  // response without a settled LCO reached; kept when a scan drops the histories).
+  double pitch_peak = 0.0, plunge_peak = 0.0;
   std::vector<double> pitch_harmonics;   // |c_k| of pitch, k = 1..harmonics (rad).
   std::vector<double> plunge_harmonics;  // m.
   double second_harmonic_ratio = 0.0;    // |c_2| / |c_1| of pitch.
