@@ -8,19 +8,24 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <optional>
 #include <sstream>
 #include <toml++/toml.h>
 #include <tuple>
 
+#include "lcokit/aero/rom_model.h"
 #include "lcokit/aero/theodorsen.h"
+#include "lcokit/core/checkpoint_file.h"
 #include "lcokit/core/error.h"
 
 namespace lcokit::config {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// aero.model = rom:FILE.
+constexpr char kRomPrefix[] = "rom:";
 
 // A value of a key: a number, a text (strings and choices) or a polynomial's coefficients.
 using Value = std::variant<double, std::string, std::vector<double>>;
@@ -54,6 +59,8 @@ struct Spec {
   Kind kind = Kind::kNumber;
   Range range;
   std::vector<std::string> choices;
+  // A choice that also accepts any text after this prefix (aero.model's "rom:" FILE).
+  std::string prefix_choice;
   std::function<void(Case&, const Value&)> set;
   std::function<Value(const Case&)> get;
 };
@@ -66,7 +73,7 @@ using PolynomialField = std::vector<double>& (*)(Case&);
 Spec Number(std::string key, std::string unit, std::string description, Range range,
             NumberField field, bool required = false, std::string doc = "") {
   Spec s{{std::move(key), std::move(unit), std::move(description), required, "", "", std::move(doc)},
-         Kind::kNumber, std::move(range), {}, nullptr, nullptr};
+         Kind::kNumber, std::move(range), {}, "", nullptr, nullptr};
   s.set = [field](Case& c, const Value& v) { field(c) = std::get<double>(v); };
   s.get = [field](const Case& c) { return Value(field(const_cast<Case&>(c))); };
   return s;
@@ -75,14 +82,14 @@ Spec Number(std::string key, std::string unit, std::string description, Range ra
 Spec Integer(std::string key, std::string unit, std::string description, double lo, double hi,
              IntegerField field, std::string doc = "") {
   Spec s{{std::move(key), std::move(unit), std::move(description), false, "", "", std::move(doc)},
-         Kind::kInteger, Between(lo, hi), {}, nullptr, nullptr};
+         Kind::kInteger, Between(lo, hi), {}, "", nullptr, nullptr};
   s.set = [field](Case& c, const Value& v) { field(c) = static_cast<int>(std::get<double>(v)); };
   s.get = [field](const Case& c) { return Value(static_cast<double>(field(const_cast<Case&>(c)))); };
   return s;
 }
 
 Spec Text(std::string key, std::string description, TextField field) {
-  Spec s{{std::move(key), "", std::move(description), false, "", "", ""}, Kind::kText, {}, {},
+  Spec s{{std::move(key), "", std::move(description), false, "", "", ""}, Kind::kText, {}, {}, "",
          nullptr, nullptr};
   s.set = [field](Case& c, const Value& v) { field(c) = std::get<std::string>(v); };
   s.get = [field](const Case& c) { return Value(field(const_cast<Case&>(c))); };
@@ -94,7 +101,7 @@ template <typename E>
 Spec Choice(std::string key, std::string description, std::vector<E> values, E& (*field)(Case&),
             std::string doc = "") {
   Spec s{{std::move(key), "", std::move(description), false, "", "", std::move(doc)}, Kind::kChoice,
-         {}, {}, nullptr, nullptr};
+         {}, {}, "", nullptr, nullptr};
   for (E e : values) s.choices.push_back(ToString(e));
   s.set = [field, values](Case& c, const Value& v) {
     for (E e : values)
@@ -106,7 +113,7 @@ Spec Choice(std::string key, std::string description, std::vector<E> values, E& 
 
 Spec Polynomial(std::string key, std::string unit, std::string description, PolynomialField field) {
   Spec s{{std::move(key), std::move(unit), std::move(description), true, "", "", ""},
-         Kind::kPolynomial, Positive(1e12), {}, nullptr, nullptr};
+         Kind::kPolynomial, Positive(1e12), {}, "", nullptr, nullptr};
   s.set = [field](Case& c, const Value& v) { field(c) = std::get<std::vector<double>>(v); };
   s.get = [field](const Case& c) { return Value(field(const_cast<Case&>(c))); };
   return s;
@@ -141,13 +148,13 @@ const std::vector<Spec>& Specs() {
     // The inertia: one of two keys (read together, Finish below).
     Spec ea{{"structure.inertia_ea", "kg m^2", "I_EA about the elastic axis (or give inertia_wing_cam_cg)", false,
              "", "", "required unless inertia_wing_cam_cg is given"},
-            Kind::kInertia, Positive(1e5), {}, nullptr, nullptr};
+            Kind::kInertia, Positive(1e5), {}, "", nullptr, nullptr};
     ea.get = [](const Case& c) { return Value(c.structure.inertia_ea); };
     ea.info.default_text = "from inertia_wing_cam_cg";
     v.push_back(ea);
     Spec cg{{"structure.inertia_wing_cam_cg", "kg m^2", "I_wcg + I_ccg; I_EA then by Eq. 3", false, "",
              "", "instead of inertia_ea"},
-            Kind::kInertia, Positive(1e5), {}, nullptr, nullptr};
+            Kind::kInertia, Positive(1e5), {}, "", nullptr, nullptr};
     cg.info.default_text = "-";
     v.push_back(cg);
     v.push_back(Polynomial("structure.plunge_stiffness", "N/m^(i+1)",
@@ -178,13 +185,28 @@ const std::vector<Spec>& Specs() {
     v.push_back(Number("flow.kinematic_viscosity", "m^2/s", "nu", Positive(1.0),
                        [](Case& c) -> double& { return c.flow.kinematic_viscosity; }, false,
                        "Reynolds number U 2b / nu of the flow solver"));
-    v.push_back(Choice("aero.model", "aerodynamic model",
-                       std::vector{aero::AnalyticModel::kQuasiSteady, aero::AnalyticModel::kTheodorsen,
-                                   aero::AnalyticModel::kNone},
-                       +[](Case& c) -> aero::AnalyticModel& { return c.aero.model; },
-                       "quasi-steady Theodorsen, unsteady Theodorsen (Jones-Wagner states), or none (in vacuo)"));
+    Spec model = Choice("aero.model", "aerodynamic model",
+                        std::vector{aero::AnalyticModel::kQuasiSteady, aero::AnalyticModel::kTheodorsen,
+                                    aero::AnalyticModel::kNone},
+                        +[](Case& c) -> aero::AnalyticModel& { return c.aero.model; },
+                        "quasi-steady Theodorsen, unsteady Theodorsen (Jones-Wagner states), none "
+                        "(in vacuo), or rom:FILE, an identified ROM (*.rom.json), FILE relative to "
+                        "the case file's folder (to the working directory from --aero or --set)");
+    model.prefix_choice = kRomPrefix;
+    model.set = [](Case& c, const Value& x) {
+      const std::string& text = std::get<std::string>(x);
+      if (text.rfind(kRomPrefix, 0) == 0) {
+        // Resolved and read in Finish.
+        c.aero.rom_path = text.substr(std::string(kRomPrefix).size());
+      } else {
+        c.aero.UseAnalytic(aero::ParseAnalyticModel(text));
+      }
+    };
+    model.get = [](const Case& c) { return Value(AeroModelLabel(c)); };
+    v.push_back(model);
     v.push_back(Number("aero.lift_slope", "1/rad", "dCL/dalpha of the circulatory lift", Positive(100.0),
-                       [](Case& c) -> double& { return c.aero.lift_slope; }));
+                       [](Case& c) -> double& { return c.aero.lift_slope; }, false,
+                       "of the analytic models (a ROM has its own)"));
     v.push_back(Number("simulation.h0", "m", "initial plunge (release from rest)", Between(-10.0, 10.0),
                        [](Case& c) -> double& { return c.simulation.h0; }, false, "the paper's release"));
     v.push_back(Number("simulation.alpha0", "rad", "initial pitch", {-1.0, 1.0, true, true, ""},
@@ -319,6 +341,7 @@ const std::vector<Spec>& Specs() {
       if (s.kind == Kind::kPolynomial) s.info.range = "k0 in " + RangeText(s.range, s.kind);
       if (s.kind == Kind::kChoice) {
         for (const auto& c : s.choices) s.info.range += (s.info.range.empty() ? "" : " | ") + c;
+        if (!s.prefix_choice.empty()) s.info.range += " | " + s.prefix_choice + "FILE";
       }
       if (!s.info.default_text.empty() || s.info.required || !s.get) continue;
       const Value d = s.get(defaults);
@@ -429,10 +452,12 @@ class Parser {
     auto s = node->as_string();
     if (!s) Fail(key, FormatValue(*node) + " is not a string");
     const std::string value = s->get();
-    if (!spec.choices.empty() &&
+    const bool prefixed = !spec.prefix_choice.empty() && value.rfind(spec.prefix_choice, 0) == 0;
+    if (!spec.choices.empty() && !prefixed &&
         std::find(spec.choices.begin(), spec.choices.end(), value) == spec.choices.end()) {
       std::string list;
       for (const auto& c : spec.choices) list += (list.empty() ? "" : ", ") + c;
+      if (!spec.prefix_choice.empty()) list += ", " + spec.prefix_choice + "FILE";
       Fail(key, "\"" + value + "\" is not one of: " + list);
     }
     return value;
@@ -693,6 +718,48 @@ std::optional<double> NonPositiveStiffnessWithin(const std::vector<double>& k, d
   return std::nullopt;
 }
 
+// aero.model = rom:FILE: the file resolved, read and checked against the case, before any work.
+// Every complaint names where aero.model was set (the file's key, --aero, --set aero.model).
+void ReadRomOfCase(const Parser& p, const std::string& source, Case* c) {
+  const std::optional<std::string> text = p.String(*FindSpec("aero.model"));
+  if (!text || text->rfind(kRomPrefix, 0) != 0) return;
+  const std::string where = p.Where("aero.model");
+  const std::string file = text->substr(std::string(kRomPrefix).size());
+  if (file.empty())
+    throw InputError(where, "\"rom:\" needs a model file: rom:FILE (a *.rom.json of lco rom fit)");
+  std::filesystem::path path = file;
+  // Relative to the case file's folder when the case file says it, else to the working directory.
+  if (path.is_relative() && !p.IsOverridden("aero.model"))
+    path = (std::filesystem::path(source).parent_path() / path).lexically_normal();
+  if (!std::filesystem::exists(path)) throw InputError(where, "no ROM file " + path.string());
+  if (std::filesystem::is_directory(path))
+    throw InputError(where, path.string() + " is a folder, not a ROM file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(where, "cannot read the ROM file " + path.string());
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  aero::RomFile rom;
+  try {
+    rom = aero::ReadRom(path);
+  } catch (const InputError& e) {
+    throw InputError(where, e.what());  // "FILE: KEY: what".
+  } catch (const nlohmann::json::exception& e) {
+    // ReadRom's value() of a key of the wrong type ("kind": 5) escapes its own checks.
+    throw InputError(where, path.string() + ": not a lcokit ROM file: " + e.what());
+  }
+  c->aero.rom_path = path;
+  c->aero.rom = std::make_shared<const aero::RomFile>(std::move(rom));
+  c->aero.rom_checksum = fmt::format("{:016x}", checkpoint::Checksum(bytes.str()));
+  // The section's checks (the elastic axis the moment is about), naming aero.model.
+  const aero::RomAeroModel checked(*c->aero.rom, SectionFlowOf(*c), AeroModelLabel(*c), where);
+  const double b_rom = c->aero.rom->section.semichord, b = c->structure.semichord;
+  if (std::abs(b_rom - b) > 1e-6 * b)
+    c->warnings.push_back(fmt::format(
+        "{}: the ROM {} was identified on b = {:g} m, the case's semichord is {:g} m: its reduced "
+        "model is used at the case's b (another Reynolds number than its training)",
+        where, path.string(), b_rom, b));
+}
+
 // The rules between keys, and what the library's Options say of their combination.
 void Finish(const Parser& p, const std::string& source, Case* c) {
   structure::Parameters& s = c->structure;
@@ -751,6 +818,7 @@ void Finish(const Parser& p, const std::string& source, Case* c) {
   ValidateAs(p, "", [&] { cfd.solver.Validate(); });
   ValidateAs(p, "", [&] { cfd.unsteady.Validate(); });
   s.Validate();  // The library's own check; the above has said everything it can.
+  ReadRomOfCase(p, source, c);
   // Warnings: a stiffness that reverses inside the release.
   for (const auto& [key, k, x0, unit] :
        {std::tuple{"structure.pitch_stiffness", &s.pitch_stiffness, sim.alpha0, "rad"},
@@ -902,6 +970,8 @@ std::vector<std::pair<std::string, std::string>> ResolvedValues(const Case& c) {
     if (!s.get || s.info.key == "case.name" || s.info.key == "case.description") continue;
     out.emplace_back(s.info.key, ValueAsText(s.get(c), 0));
   }
+  // A ROM's parameters are in its file, not in the case: its bytes fix the result.
+  if (c.aero.uses_rom()) out.emplace_back("aero.model.file_checksum", c.aero.rom_checksum);
   return out;
 }
 
@@ -921,7 +991,14 @@ aero::SectionFlow SectionFlowOf(const Case& c) {
 }
 
 std::shared_ptr<const aero::AeroModel> MakeAeroModel(const Case& c) {
+  if (c.aero.uses_rom())
+    return std::make_shared<aero::RomAeroModel>(*c.aero.rom, SectionFlowOf(c), AeroModelLabel(c),
+                                                WhereOf(c, "aero.model"));
   return aero::MakeAnalyticModel(c.aero.model, SectionFlowOf(c));
+}
+
+std::string AeroModelLabel(const Case& c) {
+  return c.aero.uses_rom() ? kRomPrefix + c.aero.rom_path.string() : aero::ToString(c.aero.model);
 }
 
 coupling::AeroelasticSystem MakeSystem(const Case& c) {

@@ -122,7 +122,7 @@ std::string CfdFlowLabel(const std::string& model) {
 }
 
 bool IsAnalyticFlowModel(const std::string& model) {
-  return model == "quasi-steady" || model == "theodorsen";
+  return model == "quasi-steady" || model == "theodorsen" || model.rfind("rom:", 0) == 0;
 }
 
 CoupledFlow MakeCoupledFlow(const Case& c, const std::string& model, double dt,
@@ -131,7 +131,7 @@ CoupledFlow MakeCoupledFlow(const Case& c, const std::string& model, double dt,
   const FlowScales scales = FlowScalesOf(c);
   if (IsAnalyticFlowModel(model)) {
     out.module = coupling::MakeAnalyticFlowModule(MakeAeroModel(c), c.flow.velocity);
-    out.description = model + " (analytic)";
+    out.description = AeroModelLabel(c) + (c.aero.uses_rom() ? " (identified ROM)" : " (analytic)");
     return out;
   }
   if (!(std::abs(c.simulation.alpha0) < cfd::kMaxGridPitch))

@@ -8,6 +8,53 @@
 #include "lcokit/config/setup.h"
 
 namespace lcokit::io {
+namespace {
+
+// The ROM of aero.model = rom:FILE: its file, structure, order, poles, section and envelope.
+void ReportRom(std::ostream& os, const config::Case& c) {
+  const aero::RomFile& rom = *c.aero.rom;
+  const aero::RomParameters& m = rom.parameters;
+  auto line = [&os](const std::string& what, const std::string& text) {
+    os << fmt::format("  {:<32} {}\n", what, text);
+  };
+  os << "\nrom (aero.model = " << config::AeroModelLabel(c) << ")\n";
+  line("file", fmt::format("{} (checksum {})", c.aero.rom_path.string(), c.aero.rom_checksum));
+  std::string poles;
+  for (double l : m.lambda) poles += fmt::format("{}{:.6g}", poles.empty() ? "" : ", ", l);
+  line("structure", fmt::format("{}, order {} (lag poles {}; {} states)",
+                                aero::ToString(m.structure), m.order(), poles, m.num_states()));
+  if (m.structure == aero::RomStructure::kNonlinear) {
+    std::string terms;
+    for (std::size_t q = 0; q < aero::kRomPowers.size(); ++q) {
+      if (m.cl_used[q])
+        terms += fmt::format("{}cl phi^{} {:+.6g}", terms.empty() ? "" : ", ", aero::kRomPowers[q],
+                             m.cl_poly[q]);
+      if (m.cm_used[q])
+        terms += fmt::format("{}cm phi^{} {:+.6g}", terms.empty() ? "" : ", ", aero::kRomPowers[q],
+                             m.cm_poly[q]);
+    }
+    line("separation lag",
+         fmt::format("lambda_phi {:.6g}; {}", m.lambda_phi, terms.empty() ? "no terms" : terms));
+  }
+  line("static lift slope",
+       fmt::format("{:.6g} /rad (2 pi = {:.6g})", aero::StaticLiftSlope(m), 2.0 * M_PI));
+  line("section",
+       fmt::format("b = {:g} m, a = {:g}, from {} records ({} datasets), lcokit {}",
+                   rom.section.semichord, rom.section.elastic_axis, rom.section.flow_model,
+                   rom.datasets.is_array() ? rom.datasets.size() : 0,
+                   rom.lcokit_version.empty() ? "unknown" : rom.lcokit_version));
+  const aero::RomEnvelope& e = rom.envelope;
+  line("envelope",
+       fmt::format("|alpha| <= {:.4g} rad, |h|/b <= {:.4g}, k in [{:.4g}, {:.4g}], U in [{:.4g}, "
+                   "{:.4g}] m/s, Re in [{:.4g}, {:.4g}]",
+                   e.max_alpha, e.max_plunge, e.k_min, e.k_max, e.velocity_min, e.velocity_max,
+                   e.reynolds_min, e.reynolds_max));
+  const double u = c.flow.velocity;
+  if (u > 0.0 && (u < e.velocity_min || u > e.velocity_max))
+    line("", fmt::format("the case's velocity {:g} m/s is outside the trained range", u));
+}
+
+}  // namespace
 
 void ReportCase(std::ostream& os, const config::Case& c) {
   const structure::Parameters& p = c.structure;
@@ -42,6 +89,8 @@ void ReportCase(std::ostream& os, const config::Case& c) {
     if (k.key == "structure.inertia_ea" && c.inertia_from_eq3) note = "I_EA (from Eq. 3)";
     row(k.key, value, unit, note);
   }
+
+  if (c.aero.uses_rom()) ReportRom(os, c);
 
   const structure::NataStructure s = config::MakeStructure(c);
   const double b = p.semichord;

@@ -82,7 +82,7 @@ void Append(DatasetRecord* r, double t, const cfd::MotionSample& m, double u, do
 
 TrainingRunSummary RunAnalytic(const config::Case& base, const TrainingRunOptions& o, int steps) {
   config::Case c = base;
-  c.aero.model = aero::ParseAnalyticModel(o.model);
+  c.aero.UseAnalytic(aero::ParseAnalyticModel(o.model));
   const std::shared_ptr<const aero::AeroModel> model = config::MakeAeroModel(c);
   const double u = c.flow.velocity, b = c.structure.semichord;
   const FlowScales scales = config::FlowScalesOf(c);

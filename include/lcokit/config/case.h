@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "lcokit/aero/aero_model.h"
+#include "lcokit/aero/rom_model.h"
 #include "lcokit/aero/theodorsen.h"
 #include "lcokit/cfd/grid.h"
 #include "lcokit/cfd/naca.h"
@@ -41,8 +42,25 @@ struct FlowSettings {
 };
 
 struct AeroSettings {
+  // The analytic model (aero.model = quasi-steady | theodorsen | none) when no ROM is given.
   aero::AnalyticModel model = aero::AnalyticModel::kQuasiSteady;  // The seed's Fig. 12 model.
-  double lift_slope = 2.0 * M_PI;  // 1/rad: thin-airfoil theory.
+  // aero.model = rom:FILE: an identified ROM (aero/rom_model.h), read and checked with the case
+  // (its file, its parameters, its elastic axis against structure.elastic_axis). `rom_path` is
+  // FILE resolved: relative to the case file's folder when the case file gives it, to the working
+  // directory when a flag or --set does. Null `rom`: the analytic `model`.
+  std::filesystem::path rom_path;
+  std::shared_ptr<const aero::RomFile> rom;
+  std::string rom_checksum;  // Of the file's bytes (16 hex digits): part of the run's fingerprint.
+  // 1/rad: thin-airfoil theory (of the analytic models; a ROM has its own).
+  double lift_slope = 2.0 * M_PI;
+  bool uses_rom() const { return rom != nullptr; }
+  // The analytic model `m` instead of whatever the case gave (a ROM is dropped).
+  void UseAnalytic(aero::AnalyticModel m) {
+    model = m;
+    rom_path.clear();
+    rom.reset();
+    rom_checksum.clear();
+  }
 };
 
 struct SimulationSettings {
@@ -162,7 +180,11 @@ std::string ValueText(const Case& c, const std::string& key);
 
 // Derived objects.
 aero::SectionFlow SectionFlowOf(const Case& c);
+// The case's aerodynamic model: the analytic one of aero.model, or its ROM (rom:FILE).
 std::shared_ptr<const aero::AeroModel> MakeAeroModel(const Case& c);
+// How outputs name the aerodynamic model: "quasi-steady", "theodorsen", "none" or "rom:FILE"
+// (FILE as resolved, see AeroSettings::rom_path).
+std::string AeroModelLabel(const Case& c);
 structure::NataStructure MakeStructure(const Case& c);
 // The aeroelastic system of the case (its structure variant, aerodynamic model and velocity):
 // the one factory every command and study uses.

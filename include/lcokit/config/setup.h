@@ -56,14 +56,15 @@ coupling::CouplingOptions CouplingOptionsOf(const Case& c, double dt_seconds);
 
 // What lco couple calls its flow module ("RANS sa", "Euler", ...).
 std::string CfdFlowLabel(const std::string& model);
-bool IsAnalyticFlowModel(const std::string& model);  // quasi-steady | theodorsen.
+bool IsAnalyticFlowModel(const std::string& model);  // quasi-steady | theodorsen | rom:FILE.
 
-// The flow module of a coupled run with the physical step dt (s): the analytic model of the case
-// (aero.model) when `model` is quasi-steady or theodorsen, else the embedded flow solver
+// The flow module of a coupled run with the physical step dt (s): the model of the case
+// (aero.model) when `model` is quasi-steady, theodorsen or rom:FILE, else the embedded flow solver
 // (cfd.model) on the case's grid in chords, started from the steady flow around the held section.
 struct CoupledFlow {
   std::unique_ptr<coupling::FlowModule> module;
-  std::string description;  // "RANS sa on NACA 0015 300x40, Re 2.554e+05", "theodorsen (analytic)".
+  // "RANS sa on NACA 0015 300x40, Re 2.554e+05", "theodorsen (analytic)", "rom:F (identified ROM)".
+  std::string description;
 };
 // `steady_progress` follows the steady solve at the release (may be empty). A release beyond the
 // grid's motion range (|alpha0| >= cfd::kMaxGridPitch) is an InputError for the flow solver.
