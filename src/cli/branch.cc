@@ -8,6 +8,7 @@
 #include "lcokit/hb/bifurcation_study.h"
 #include "lcokit/io/bifurcation_output.h"
 #include "lcokit/io/progress.h"
+#include "lcokit/io/rom_envelope.h"
 
 namespace lcokit::cli {
 namespace {
@@ -50,6 +51,7 @@ int CommandBranch(const BranchFlags& f) {
   io::WriteBifurcation(out, c, labels, s);
   io::ReportBifurcation(std::cout, c, labels, s);
   std::cout << "  results in " << f.out << "/\n";
+  PrintRomEnvelopeNote(io::RomEnvelopeNote(c, f.parameter, s));
   if (!f.march.no_plots) io::PlotBifurcation(out, c, labels, s);
   return 0;
 }
@@ -74,7 +76,8 @@ void AddBranchCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--seed-h0", s.seed_h0, "Release plunge of the seed runs, m (default 0)");
   cmd->add_option("--seed-t-end", s.seed_t_end, "Length of the seed runs, s (default 30)");
   MarchFlags& m = f->march;
-  cmd->add_option("--aero", m.aero, "Aerodynamic model (aero.model)");
+  cmd->add_option("--aero", m.aero,
+                  "Aerodynamic model: quasi-steady | theodorsen | none | rom:FILE (aero.model)");
   cmd->add_option("--structure", m.structure, "Structure variant (simulation.structure)");
   cmd->add_option("--damping", m.damping, "Damping variant (simulation.damping)");
   cmd->add_option("--set", m.set, "Override any case key: KEY=VALUE (repeatable)");

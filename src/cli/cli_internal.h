@@ -29,6 +29,8 @@ struct MarchFlags {
 // The case's warnings on stderr ("lco: warning: ..."), once its input is known to be good (bad
 // input is one line: the error).
 void PrintWarnings(const config::Case& c);
+// A note of io::RomEnvelopeNote on stderr ("lco: warning: ..."), if not empty.
+void PrintRomEnvelopeNote(const std::string& note);
 
 // The --set overrides of a command, in order.
 std::vector<config::Override> SetOverrides(const std::vector<std::string>& set);

@@ -10,6 +10,7 @@
 #include "lcokit/config/setup.h"
 #include "lcokit/io/coupled_output.h"
 #include "lcokit/io/progress.h"
+#include "lcokit/io/rom_envelope.h"
 #include "lcokit/march/coupled_run.h"
 
 namespace lcokit::cli {
@@ -30,7 +31,7 @@ std::vector<config::Override> CoupleOverrides(const CoupleFlags& f, const std::s
   } else {
     if (model != "euler" && model != "laminar" && model != "sa" && model != "sst" && model != "ke")
       throw InputError("--model", fmt::format("\"{}\" is not one of sa, sst, ke, laminar, euler, "
-                                              "quasi-steady, theodorsen",
+                                              "quasi-steady, theodorsen, rom:FILE",
                                               model));
     overrides.push_back(config::Override::Word("cfd.model", model, "--model"));
   }
@@ -87,6 +88,7 @@ int CommandCouple(const CoupleFlags& f) {
   io::WriteCoupled(out, c, labels, s);
   if (!f.march.no_plots) io::PlotCoupled(out, c, labels, s);
   io::ReportCoupled(std::cout, c, labels, s, f.out);
+  if (config::IsAnalyticFlowModel(model)) PrintRomEnvelopeNote(io::RomEnvelopeNote(c, s.result));
   return diverged ? 1 : 0;
 }
 
@@ -101,7 +103,7 @@ void AddCoupleCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("case", f->case_path, "Case file (TOML)")->required();
   cmd->add_option("--model", f->model,
                   "Flow module: sa | sst | ke | laminar | euler (RANS solver, cfd.model) or "
-                  "quasi-steady | theodorsen (analytic); default sa");
+                  "quasi-steady | theodorsen | rom:FILE (analytic, an identified ROM); default sa");
   f->march.Add(cmd, /*with_velocity=*/true, /*analytic_flags=*/false);
   cmd->add_flag("--resume", f->resume, "Continue a killed run from the checkpoint in --out (identical result)");
   cmd->add_option("--stop-after-step", f->stop_after, "Testing: stop abruptly after step N, as if killed")

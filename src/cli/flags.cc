@@ -14,7 +14,9 @@ namespace lcokit::cli {
 
 void MarchFlags::Add(CLI::App* app, bool with_velocity, bool analytic_flags) {
   if (with_velocity) app->add_option("--velocity", velocity, "Free-stream velocity U, m/s (flow.velocity)");
-  if (analytic_flags) app->add_option("--aero", aero, "Aerodynamic model: quasi-steady | theodorsen (aero.model)");
+  if (analytic_flags)
+    app->add_option("--aero", aero,
+                    "Aerodynamic model: quasi-steady | theodorsen | none | rom:FILE (aero.model)");
   app->add_option("--structure", structure,
                   "Structure: nonlinear | linear | linear-stiffness (simulation.structure)");
   app->add_option("--damping", damping, "Damping: all | coulomb | viscous | none (simulation.damping)");
@@ -48,6 +50,10 @@ std::vector<config::Override> MarchFlags::Overrides() const {
 
 void PrintWarnings(const config::Case& c) {
   for (const std::string& w : c.warnings) std::cerr << "lco: warning: " << w << "\n";
+}
+
+void PrintRomEnvelopeNote(const std::string& note) {
+  if (!note.empty()) std::cerr << "lco: warning: " << note << "\n";
 }
 
 std::vector<config::Override> SetOverrides(const std::vector<std::string>& set) {

@@ -9,6 +9,7 @@
 #include "cli_internal.h"
 #include "lcokit/io/output_folder.h"
 #include "lcokit/io/progress.h"
+#include "lcokit/io/rom_envelope.h"
 #include "lcokit/io/scan_output.h"
 #include "lcokit/march/simulate.h"
 
@@ -49,6 +50,7 @@ int CommandScan(const ScanFlags& f) {
   io::WriteScan(out, cases, results);
   io::ReportScan(std::cout, cases, results);
   std::cout << "  results in " << f.out << "/\n";
+  PrintRomEnvelopeNote(io::RomEnvelopeNote(cases, results));
   if (!f.march.no_plots) io::PlotScan(out, base, velocities, results);
   const long failed = std::count_if(results.begin(), results.end(), [](const auto& r) { return r.failed(); });
   if (failed > 0) std::cerr << fmt::format("lco: failed: the integrator failed at {} of {} velocities\n", failed, results.size());

@@ -6,6 +6,7 @@
 #include "cli_internal.h"
 #include "lcokit/io/output_folder.h"
 #include "lcokit/io/progress.h"
+#include "lcokit/io/rom_envelope.h"
 #include "lcokit/io/simulation_output.h"
 #include "lcokit/march/simulate.h"
 
@@ -36,6 +37,7 @@ int CommandSimulate(const SimulateFlags& f) {
   if (!f.march.no_plots) io::PlotSimulation(out.path(), c, r);
   io::ReportSimulation(std::cout, c, r);
   std::cout << "  results in " << f.out << "/\n";
+  PrintRomEnvelopeNote(io::RomEnvelopeNote(c, r));
   if (r.failed()) std::cerr << "lco: failed: the integrator: " << r.integration.message << "\n";
   return r.failed() ? 1 : 0;
 }

@@ -8,6 +8,7 @@
 #include "lcokit/core/atomic_file.h"
 #include "lcokit/io/files.h"
 #include "lcokit/io/gnuplot.h"
+#include "lcokit/io/rom_envelope.h"
 
 namespace lcokit::io {
 namespace {
@@ -18,7 +19,8 @@ int MaxHarmonics(const std::vector<hb::CycleBranch>& branches) {
   return h;
 }
 
-nlohmann::json PointJson(const hb::CyclePoint& p) {
+// `outside`: why the point is outside the envelope of the case's ROM, or empty.
+nlohmann::json PointJson(const hb::CyclePoint& p, const std::string& outside) {
   std::vector<std::array<double, 2>> multipliers;
   for (int i = 0; i < p.floquet.multipliers.size(); ++i)
     multipliers.push_back({p.floquet.multipliers[i].real(), p.floquet.multipliers[i].imag()});
@@ -28,10 +30,14 @@ nlohmann::json PointJson(const hb::CyclePoint& p) {
           {"plunge_amplitude_m", p.amplitude[0]},
           {"pitch_rate_amplitude_rad_s", p.amplitude[3]},
           {"plunge_rate_amplitude_m_s", p.amplitude[2]},
+          {"pitch_mean_rad", p.mean[1]},
+          {"plunge_mean_m", p.mean[0]},
           {"stable", p.floquet.stable},
           {"max_floquet_modulus", p.floquet.max_modulus},
           {"floquet_multipliers", multipliers},
-          {"truncation", p.truncation}};
+          {"truncation", p.truncation},
+          {"outside_envelope",
+           outside.empty() ? nlohmann::json(nullptr) : nlohmann::json(outside)}};
 }
 
 void WriteBranchCsv(const OutputFolder& out, const BifurcationLabels& l,
@@ -68,12 +74,14 @@ void WriteBranchCsv(const OutputFolder& out, const BifurcationLabels& l,
 void WriteBifurcation(const OutputFolder& out, const config::Case& c, const BifurcationLabels& l,
                       const hb::BifurcationSummary& s) {
   WriteBranchCsv(out, l, s.branches);
+  const std::vector<std::vector<std::string>> outside = RomEnvelopeReasons(c, l.parameter, s);
   nlohmann::json jbranches = nlohmann::json::array();
   std::vector<nlohmann::json> hopf_list, fold_list, other_list;
   for (int b = 0; b < static_cast<int>(s.branches.size()); ++b) {
     const auto& br = s.branches[b];
     nlohmann::json pts = nlohmann::json::array();
-    for (const auto& p : br.points) pts.push_back(PointJson(p));
+    for (std::size_t i = 0; i < br.points.size(); ++i)
+      pts.push_back(PointJson(br.points[i], outside[b][i]));
     nlohmann::json special = nlohmann::json::array();
     for (const auto& sp : br.special) {
       nlohmann::json js = {{"type", sp.type},
@@ -119,13 +127,26 @@ void WriteBifurcation(const OutputFolder& out, const config::Case& c, const Bifu
   }
   nlohmann::json divergence = nlohmann::json::array();
   for (const auto& d : eq.divergence) divergence.push_back({{"parameter", d.lambda}, {"located", d.located}});
+  nlohmann::json rom = nullptr;
+  if (c.aero.uses_rom()) {
+    int n = 0, n_outside = 0;
+    for (const auto& reasons : outside) {
+      n += static_cast<int>(reasons.size());
+      n_outside += static_cast<int>(std::count_if(reasons.begin(), reasons.end(),
+                                                  [](const std::string& r) { return !r.empty(); }));
+    }
+    rom = {{"file", c.aero.rom_path.string()},
+           {"cycle_points", n},
+           {"points_outside_envelope", n_outside}};
+  }
   WriteJson(out / "branch.json",
             {{"parameter", l.parameter},
              {"range", {l.from, l.to}},
              {"case", c.source},
-             {"aero_model", aero::ToString(c.aero.model)},
+             {"aero_model", config::AeroModelLabel(c)},
              {"structure", structure::ToString(c.simulation.structure)},
              {"damping", structure::ToString(c.simulation.damping)},
+             {"rom", rom},
              {"hopf", hopf_list},
              {"static_divergence", divergence},
              {"folds", fold_list},
@@ -147,7 +168,7 @@ void ReportBifurcation(std::ostream& os, const config::Case& c, const Bifurcatio
                        const hb::BifurcationSummary& s) {
   const hb::EquilibriumBranch& eq = s.equilibria;
   os << fmt::format("{} on [{:g}, {:g}], {} aero, {} structure, damping {}\n", l.parameter, l.from,
-                    l.to, aero::ToString(c.aero.model), structure::ToString(c.simulation.structure),
+                    l.to, config::AeroModelLabel(c), structure::ToString(c.simulation.structure),
                     structure::ToString(c.simulation.damping));
   os << fmt::format("  equilibrium: {} ({} points); Hopf points: {}\n",
                     s.equilibrium_stable_everywhere() ? "stable over the whole range" : "loses stability",
@@ -191,21 +212,27 @@ void PlotBifurcation(const OutputFolder& out, const config::Case& c, const Bifur
   const std::vector<hb::CycleBranch>& branches = summary.branches;
   const hb::EquilibriumBranch& eq = summary.equilibria;
   // Plot data: one block per run of equal stability (blank lines break the curves), the point
-  // where stability changes repeated so that the curves join.
+  // where stability changes repeated so that the curves join; column 6 marks the points outside
+  // the envelope of the case's ROM.
+  const std::vector<std::vector<std::string>> outside = RomEnvelopeReasons(c, parameter, summary);
+  bool any_outside = false;
   {
     AtomicOutputFile data(dir / "branch_plot.dat");
     auto& os = data.stream();
-    os << "# parameter pitch_amplitude plunge_amplitude frequency_hz stable\n";
-    for (const auto& b : branches) {
+    os << "# parameter pitch_amplitude plunge_amplitude frequency_hz stable outside_rom_envelope\n";
+    for (std::size_t bi = 0; bi < branches.size(); ++bi) {
+      const auto& b = branches[bi];
       for (std::size_t i = 0; i < b.points.size(); ++i) {
         const auto& p = b.points[i];
+        const int out_flag = outside[bi][i].empty() ? 0 : 1;
+        any_outside = any_outside || out_flag == 1;
         if (i > 0 && p.floquet.stable != b.points[i - 1].floquet.stable) {
           const auto& q = b.points[i - 1];
-          os << fmt::format("{} {} {} {} {}\n\n", p.lambda, p.amplitude[1], p.amplitude[0],
-                            p.omega / (2 * M_PI), q.floquet.stable ? 1 : 0);
+          os << fmt::format("{} {} {} {} {} {}\n\n", p.lambda, p.amplitude[1], p.amplitude[0],
+                            p.omega / (2 * M_PI), q.floquet.stable ? 1 : 0, out_flag);
         }
-        os << fmt::format("{} {} {} {} {}\n", p.lambda, p.amplitude[1], p.amplitude[0],
-                          p.omega / (2 * M_PI), p.floquet.stable ? 1 : 0);
+        os << fmt::format("{} {} {} {} {} {}\n", p.lambda, p.amplitude[1], p.amplitude[0],
+                          p.omega / (2 * M_PI), p.floquet.stable ? 1 : 0, out_flag);
       }
       os << "\n\n";
     }
@@ -238,7 +265,7 @@ void PlotBifurcation(const OutputFolder& out, const config::Case& c, const Bifur
   }
   if (parameter == "flow.velocity") axis = "flow velocity U (m/s)";
   const std::string title = fmt::format("{}: harmonic balance + continuation, {} aero, {} structure, damping {}",
-                                        c.name, aero::ToString(c.aero.model),
+                                        c.name, config::AeroModelLabel(c),
                                         structure::ToString(c.simulation.structure),
                                         structure::ToString(c.simulation.damping));
   double lo = 1e300, hi = -1e300;
@@ -259,6 +286,11 @@ void PlotBifurcation(const OutputFolder& out, const config::Case& c, const Bifur
     p += fmt::format("'branch_plot.dat' using 1:($5==1?${0}:1/0) with lines lw 2.5 lc rgb '{1}' title 'stable LCO', "
                      "'' using 1:($5==0?${0}:1/0) with lines lw 1.5 dt 2 lc rgb '{1}' title 'unstable LCO'",
                      column, color);
+    if (any_outside) {
+      p += fmt::format(", 'branch_plot.dat' using 1:($6==1?${0}:1/0) with points pt 6 ps 1.4 lw 1.5 "
+                       "lc rgb 'black' title 'outside the ROM envelope'",
+                       column);
+    }
     if (equilibrium) {
       p += ", 'equilibria_plot.dat' using 1:($3==1?0:1/0) with lines lw 2 lc rgb '#444444' title 'stable equilibrium', "
            "'' using 1:($3==0?0:1/0) with lines lw 1.5 dt 2 lc rgb '#444444' title 'unstable equilibrium'";
@@ -268,11 +300,11 @@ void PlotBifurcation(const OutputFolder& out, const config::Case& c, const Bifur
                      column);
     return p + "\n";
   };
-  s += "set output '@bifurcation.png@'\nset multiplot layout 2,1 title '" + title + "'\n";
+  s += "set output '@bifurcation.png@'\nset multiplot layout 2,1 title '" + title + "' noenhanced\n";
   s += "set xlabel ''\n" + panel("pitch amplitude (rad)", 2, "#d62728", true);
   s += "set xlabel '" + axis + "'\n" + panel("plunge amplitude (m)", 3, "#1f77b4", true);
   s += "unset multiplot\n";
-  s += "set output '@frequency.png@'\nset title '" + title + "'\nset xlabel '" + axis + "'\n";
+  s += "set output '@frequency.png@'\nset title '" + title + "' noenhanced\nset xlabel '" + axis + "'\n";
   s += panel("LCO frequency (Hz)", 4, "#2ca02c", false);
   RunGnuplot(dir, s, {"bifurcation.png", "frequency.png"});
 }

@@ -14,8 +14,9 @@ namespace lcokit::io {
 namespace {
 
 // How the summary and the plots name the flow.
-std::string FlowLabel(const CoupledLabels& l) {
-  return config::IsAnalyticFlowModel(l.model) ? l.model : config::CfdFlowLabel(l.model);
+std::string FlowLabel(const config::Case& c, const CoupledLabels& l) {
+  return config::IsAnalyticFlowModel(l.model) ? config::AeroModelLabel(c)
+                                              : config::CfdFlowLabel(l.model);
 }
 
 }  // namespace
@@ -44,7 +45,9 @@ void WriteCoupled(const OutputFolder& out, const config::Case& c, const CoupledL
                   const march::CoupledRunSummary& s) {
   WriteCoupledRecord(out, s.result.history, s.log);
   const march::SimulationResult& result = s.result;
-  nlohmann::json j = SimulationSummaryJson(c, result, FlowLabel(l));
+  nlohmann::json j = SimulationSummaryJson(c, result, FlowLabel(c, l));
+  // The flow solver's loads: no ROM in the loop (whatever the case's aero.model).
+  if (!config::IsAnalyticFlowModel(l.model)) j["rom_envelope"] = nullptr;
   j["integrator"]["method"] = "partitioned BDF2 (strong coupling, Aitken relaxation)";
   j["integrator"]["time_step_s"] = l.dt;
   const double nsteps = std::max<double>(1.0, s.log.size());
@@ -71,7 +74,7 @@ void WriteCoupled(const OutputFolder& out, const config::Case& c, const CoupledL
 
 void PlotCoupled(const OutputFolder& out, const config::Case& c, const CoupledLabels& l,
                  const march::CoupledRunSummary& s) {
-  PlotSimulation(out.path(), c, s.result, FlowLabel(l));
+  PlotSimulation(out.path(), c, s.result, FlowLabel(c, l));
   const std::string script = fmt::format(
       "set datafile separator ','\nset terminal pngcairo size 1200,800 enhanced font 'DejaVu "
       "Sans,11'\nset output '@coupling.png@'\nset multiplot layout 2,1 title 'Coupling: {}'\n"

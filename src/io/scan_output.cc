@@ -55,13 +55,13 @@ void PlotScan(const OutputFolder& out, const config::Case& base, const std::vect
               const std::vector<march::SimulationResult>& results) {
     const std::string title = fmt::format(
         "{}: time-marched scan, {} aero, {} structure, damping {}, release h0 = {:g} m, alpha0 = {:g} rad",
-        base.name, aero::ToString(base.aero.model), structure::ToString(base.simulation.structure),
+        base.name, config::AeroModelLabel(base), structure::ToString(base.simulation.structure),
         structure::ToString(base.simulation.damping),
         base.simulation.h0, base.simulation.alpha0);
     auto lco_only = [](int column) {
       return fmt::format("(strcol(2) eq 'LCO' ? ${} : 1/0)", column);
     };
-    std::string s = "set output '@scan.png@'\nset multiplot layout 3,1 title '" + title + "'\n";
+    std::string s = "set output '@scan.png@'\nset multiplot layout 3,1 title '" + title + "' noenhanced\n";
     s += fmt::format("set key top left\nset xlabel ''\nset xrange [{}:{}]\n", velocities.front(),
                      velocities.back() > velocities.front() ? velocities.back() : velocities.front() + 1.0);
     bool any_lco = false, any_other = false;

@@ -6,6 +6,7 @@
 #include "lcokit/core/version.h"
 #include "lcokit/io/files.h"
 #include "lcokit/io/gnuplot.h"
+#include "lcokit/io/rom_envelope.h"
 
 namespace lcokit::io {
 
@@ -69,7 +70,7 @@ nlohmann::json SimulationSummaryJson(const config::Case& c, const march::Simulat
   j["psd_peaks"] = peaks;
   j["case"] = {{"file", c.source},
                {"name", c.name},
-               {"aero_model", aero_label.empty() ? aero::ToString(c.aero.model) : aero_label},
+               {"aero_model", aero_label.empty() ? config::AeroModelLabel(c) : aero_label},
                {"lift_slope_per_rad", c.aero.lift_slope},
                {"structure", structure::ToString(c.simulation.structure)},
                {"damping", structure::ToString(c.simulation.damping)},
@@ -88,6 +89,8 @@ nlohmann::json SimulationSummaryJson(const config::Case& c, const march::Simulat
                      {"relative_tolerance", c.simulation.integrator.relative_tolerance},
                      {"absolute_tolerance", c.simulation.integrator.absolute_tolerance},
                      {"wall_seconds", r.integration.wall_seconds}};
+  const std::string outside = RomEnvelopeReason(c, r);
+  j["rom_envelope"] = outside.empty() ? nlohmann::json(nullptr) : nlohmann::json(outside);
   if (r.failed()) {  // No physical verdict: the integrator's failure.
     j["verdict"] = nullptr;
     j["failure"] = "the integrator failed: " + r.integration.message;
@@ -110,12 +113,12 @@ bool PlotSimulation(const std::filesystem::path& dir, const config::Case& c,
   const march::LcoAnalysis& a = r.lco;
   const std::string title =
       fmt::format("{}: U = {:g} m/s, {} aero, {} structure, damping {} - {}", c.name,
-                  c.flow.velocity, aero_label.empty() ? aero::ToString(c.aero.model) : aero_label,
+                  c.flow.velocity, aero_label.empty() ? config::AeroModelLabel(c) : aero_label,
                   structure::ToString(c.simulation.structure), structure::ToString(c.simulation.damping),
                   march::ToString(a.verdict));
   std::string s;
   // Figs. 5 and 6: time histories.
-  s += "set output '@time_history.png@'\nset multiplot layout 2,1 title '" + title + "'\n";
+  s += "set output '@time_history.png@'\nset multiplot layout 2,1 title '" + title + "' noenhanced\n";
   s += fmt::format("set object 1 rect from {0},graph 0 to {1},graph 1 fc rgb '#e8f0ff' fs solid 1.0 noborder behind\n",
                    a.window_start, a.window_end);
   s += "set ylabel 'plunge h (m)'\nplot 'history.csv' skip 1 using 1:2 with lines lw 1.5 lc rgb '#1f77b4' title 'h'\n";
@@ -123,7 +126,7 @@ bool PlotSimulation(const std::filesystem::path& dir, const config::Case& c,
        "plot 'history.csv' skip 1 using 1:3 with lines lw 1.5 lc rgb '#d62728' title '{/Symbol a}'\n";
   s += "unset multiplot\nunset object 1\nunset xlabel\n";
   // Fig. 8: phase portraits, the settled window drawn over the whole record.
-  s += "set output '@phase_portrait.png@'\nset multiplot layout 1,2 title '" + title + "'\n";
+  s += "set output '@phase_portrait.png@'\nset multiplot layout 1,2 title '" + title + "' noenhanced\n";
   const std::string in_window =
       fmt::format("($1>={:.6f} && $1<={:.6f} ? ", a.window_start, a.window_end);
   s += "set xlabel 'h (m)'\nset ylabel 'dh/dt (m/s)'\n"
@@ -138,11 +141,11 @@ bool PlotSimulation(const std::filesystem::path& dir, const config::Case& c,
     // Figs. 9 and 10: PSDs of displacement and acceleration.
     const double fmax = std::min(a.pitch_psd.frequency_hz.back(), 6.0 * a.frequency_hz + 1.0);
     s += fmt::format("set xrange [0:{:.3f}]\nset logscale y\nset format y '10^{{%L}}'\n", fmax);
-    s += "set output '@psd_displacement.png@'\nset multiplot layout 2,1 title 'PSD of displacement, " + title + "'\n";
+    s += "set output '@psd_displacement.png@'\nset multiplot layout 2,1 title 'PSD of displacement, " + title + "' noenhanced\n";
     s += "set xlabel ''\nset ylabel 'h (m^2/Hz)'\nplot 'psd.csv' skip 1 using 1:3 with lines lw 1.5 lc rgb '#1f77b4' title 'plunge'\n";
     s += "set xlabel 'frequency (Hz)'\nset ylabel '{/Symbol a} (rad^2/Hz)'\nplot 'psd.csv' skip 1 using 1:2 with lines lw 1.5 lc rgb '#d62728' title 'pitch'\n";
     s += "unset multiplot\n";
-    s += "set output '@psd_acceleration.png@'\nset multiplot layout 2,1 title 'PSD of acceleration, " + title + "'\n";
+    s += "set output '@psd_acceleration.png@'\nset multiplot layout 2,1 title 'PSD of acceleration, " + title + "' noenhanced\n";
     s += "set xlabel ''\nset ylabel 'd^2h/dt^2 ((m/s^2)^2/Hz)'\nplot 'psd.csv' skip 1 using 1:5 with lines lw 1.5 lc rgb '#1f77b4' title 'plunge acceleration'\n";
     s += "set xlabel 'frequency (Hz)'\nset ylabel 'd^2{/Symbol a}/dt^2 ((rad/s^2)^2/Hz)'\nplot 'psd.csv' skip 1 using 1:4 with lines lw 1.5 lc rgb '#d62728' title 'pitch acceleration'\n";
     s += "unset multiplot\n";
@@ -164,7 +167,7 @@ void ReportSimulation(std::ostream& os, const config::Case& c, const march::Simu
     return;
   }
   os << fmt::format("U = {:g} m/s, {} aero, {} structure, damping {}: {}\n", c.flow.velocity,
-                    aero::ToString(c.aero.model), structure::ToString(c.simulation.structure),
+                    config::AeroModelLabel(c), structure::ToString(c.simulation.structure),
                     structure::ToString(c.simulation.damping),
                     march::ToString(a.verdict));
   os << "  " << a.message << "\n";

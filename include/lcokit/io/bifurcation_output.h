@@ -4,7 +4,10 @@
 //  equilibria.csv parameter, stable, max real part of the eigenvalues;
 //  branch.json    the same with the multipliers, Hopf points, folds, other bifurcations, seeds,
 //                 each branch's discretisation and how each leg ended, marching checks, timings;
-//  bifurcation.png, frequency.png (stable solid, unstable dashed, special points marked).
+//                 with a ROM (aero.model = rom:FILE) each point's "outside_envelope" (null, or
+//                 why it is outside the ROM's envelope: io/rom_envelope.h) and a "rom" summary;
+//  bifurcation.png, frequency.png (stable solid, unstable dashed, special points marked, points
+//                 outside the ROM's envelope circled, hollow).
 #pragma once
 
 #include <ostream>

@@ -2,7 +2,9 @@
 //  history.csv   t_s, h_m, alpha_rad, hdot_m_s, alphadot_rad_s, hddot_m_s2, alphaddot_rad_s2,
 //                lift_N, moment_Nm;
 //  psd.csv       Welch PSDs of pitch, plunge and their accelerations over the settled window;
-//  summary.json  the verdict and the LCO measurement, the case and the integrator's statistics;
+//  summary.json  the verdict and the LCO measurement, the case and the integrator's statistics,
+//                "rom_envelope": null, or why the run left the envelope of the case's ROM
+//                (io/rom_envelope.h);
 //  time_history.png, phase_portrait.png, psd_displacement.png, psd_acceleration.png (the seed
 //  paper's Figs. 5-6, 8, 9-10).
 #pragma once
