@@ -237,11 +237,18 @@ RomFile ReadRom(const std::filesystem::path& path) {
     throw InputError(file, std::string("not JSON: ") + e.what());
   }
   const Reader r(file);
-  if (!j.is_object() || j.value("kind", "") != "lcokit-rom") r.Fail("kind", "not a lcokit ROM file (kind \"lcokit-rom\")");
+  auto string_of = [&](const nlohmann::json& parent, const char* name, const std::string& key, const std::string& fallback) {
+    if (!parent.contains(name)) return fallback;
+    if (!parent[name].is_string()) r.Fail(key, "must be a string");
+    return parent[name].get<std::string>();
+  };
+  if (!j.is_object() || string_of(j, "kind", "kind", "") != "lcokit-rom")
+    r.Fail("kind", "not a lcokit ROM file (kind \"lcokit-rom\")");
   RomFile rom;
-  rom.format = static_cast<int>(r.Number(j, "format", "format"));
-  if (rom.format != 1) r.Fail("format", fmt::format("{} is not a known format (1)", rom.format));
-  rom.lcokit_version = j.value("lcokit_version", "");
+  const double format = r.Number(j, "format", "format");
+  if (format != 1.0) r.Fail("format", fmt::format("{} is not a known format (1)", format));
+  rom.format = 1;
+  rom.lcokit_version = string_of(j, "lcokit_version", "lcokit_version", "");
   const nlohmann::json& st = r.Get(j, "structure", "structure");
   if (!st.is_string()) r.Fail("structure", "must be \"linear\" or \"nonlinear\"");
   RomParameters& p = rom.parameters;
@@ -250,7 +257,7 @@ RomFile ReadRom(const std::filesystem::path& path) {
   rom.section.semichord = r.Number(sec, "semichord_m", "section.semichord_m");
   if (!(rom.section.semichord > 0.0)) r.Fail("section.semichord_m", "must be positive");
   rom.section.elastic_axis = r.Number(sec, "elastic_axis", "section.elastic_axis");
-  rom.section.flow_model = sec.value("flow_model", "unknown");
+  rom.section.flow_model = string_of(sec, "flow_model", "section.flow_model", "unknown");
   const nlohmann::json& lin = r.Get(j, "linear", "linear");
   const nlohmann::json& poles = r.Get(lin, "poles", "linear.poles");
   if (!poles.is_array() || poles.empty()) r.Fail("linear.poles", "must be a non-empty array of positive numbers");
@@ -305,6 +312,13 @@ RomFile ReadRom(const std::filesystem::path& path) {
   e.reynolds_min = r.Number(env, "reynolds_min", "envelope.reynolds_min");
   e.reynolds_max = r.Number(env, "reynolds_max", "envelope.reynolds_max");
   if (!(e.max_alpha > 0.0)) r.Fail("envelope.max_alpha_rad", "must be positive");
+  const std::pair<double, const char*> non_negative[] = {{e.max_plunge, "envelope.max_plunge_over_b"},
+                                                         {e.k_min, "envelope.k_min"},
+                                                         {e.velocity_min, "envelope.velocity_min_m_s"},
+                                                         {e.reynolds_min, "envelope.reynolds_min"}};
+  for (const auto& [v, key] : non_negative)
+    if (v < 0.0) r.Fail(key, fmt::format("{} must not be negative", v));
+  if (e.reynolds_max < e.reynolds_min) r.Fail("envelope.reynolds_max", "is below reynolds_min");
   if (e.k_max < e.k_min) r.Fail("envelope.k_max", "is below k_min");
   if (e.velocity_max < e.velocity_min) r.Fail("envelope.velocity_max_m_s", "is below velocity_min_m_s");
   rom.datasets = j.value("datasets", nlohmann::json::array());

@@ -50,6 +50,7 @@ int CommandRomFit(const FitFlags& f) {
     if (!rom::IsDataset(d))
       for (rom::Dataset& v : rom::ReadDatasets({fs::path(d)}))
         if (rom::RoleOf(v) == "validation") holdout.push_back(std::move(v));
+  rom::CheckFitInput(training, holdout, o);
   const io::OutputFolder out = io::OutputFolder::Prepare(f.out, io::CommandLine());
   io::Progress progress(fmt::format("ROM fit, {} records", training.size()));
   o.progress = progress.Callback();

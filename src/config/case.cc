@@ -758,6 +758,16 @@ void ReadRomOfCase(const Parser& p, const std::string& source, Case* c) {
         "{}: the ROM {} was identified on b = {:g} m, the case's semichord is {:g} m: its reduced "
         "model is used at the case's b (another Reynolds number than its training)",
         where, path.string(), b_rom, b));
+  // A model its fit did not stand behind is never used silently.
+  const nlohmann::json& m = c->aero.rom->metrics;
+  if (m.is_object() && m.contains("converged") && m["converged"].is_boolean() && !m["converged"].get<bool>())
+    c->warnings.push_back(fmt::format("{}: the fit of the ROM {} did not converge", where, path.string()));
+  if (m.is_object() && m.contains("validation") && m["validation"].is_object() &&
+      m["validation"].value("passed", true) == false)
+    c->warnings.push_back(fmt::format(
+        "{}: the ROM {} missed its pass marks on held-out records (NRMSE of CL {:g} %, CM {:g} %; its fit.json)",
+        where, path.string(), 100 * m["validation"].value("max_nrmse_cl", 0.0),
+        100 * m["validation"].value("max_nrmse_cm", 0.0)));
 }
 
 // The rules between keys, and what the library's Options say of their combination.

@@ -76,6 +76,7 @@ void RomFitOptions::Validate() const {
   if (order < 0 || order > 8) throw InputError("--order", fmt::format("{} is not in 1..8 (or auto)", order));
   if (max_order < 1 || max_order > 8) throw InputError("--max-order", fmt::format("{} is not in 1..8", max_order));
   if (max_iterations < 1) throw InputError("--max-iterations", "must be at least 1");
+  if (!(tolerance >= 0.0 && tolerance < 1.0)) throw InputError("--tolerance", fmt::format("{} is not in [0, 1)", tolerance));
   if (!(pass_nrmse_cl > 0.0)) throw InputError("--max-nrmse-cl", fmt::format("{} is not positive", pass_nrmse_cl));
   if (!(pass_nrmse_cm > 0.0)) throw InputError("--max-nrmse-cm", fmt::format("{} is not positive", pass_nrmse_cm));
 }
@@ -203,7 +204,7 @@ constexpr double kLogLambdaMin = -6.9;  // 1e-3
 constexpr double kLogLambdaMax = 3.0;   // 20
 
 Solved Refine(const Data& data, const Shape& shape, const RomParameters& start, int max_iterations,
-              bool covariance) {
+              double tolerance, bool covariance) {
   std::vector<double> v = start.Pack();
   for (int i = 0; i < shape.order; ++i) v[i] = std::clamp(v[i], kLogLambdaMin + 1e-6, kLogLambdaMax - 1e-6);
   const int lphi_index = 7 * shape.order + 6;  // After log lambda (n), C (6 n) and D (6).
@@ -228,10 +229,9 @@ Solved Refine(const Data& data, const Shape& shape, const RomParameters& start, 
   ceres::Solver::Options o;
   o.linear_solver_type = ceres::DENSE_QR;
   o.max_num_iterations = max_iterations;
-  o.function_tolerance = 1e-8;  // Relative change of the cost per iteration (Ceres: 1e-6).
-  // Stricter stops crawl to the iteration limit on RANS records, whose optimum is flat.
-  o.gradient_tolerance = 1e-10;
-  o.parameter_tolerance = 1e-10;
+  o.function_tolerance = tolerance;
+  o.gradient_tolerance = 1e-2 * tolerance;
+  o.parameter_tolerance = 1e-2 * tolerance;
   o.num_threads = 1;
   ceres::Solver::Summary summary;
   ceres::Solve(o, &problem, &summary);
@@ -552,14 +552,30 @@ aero::RomEnvelope EnvelopeOf(const std::vector<Dataset>& sets) {
 
 }  // namespace
 
-RomFitSummary FitRom(const std::vector<Dataset>& training, const std::vector<Dataset>& holdout,
-                     const RomFitOptions& o) {
-  const auto start = std::chrono::steady_clock::now();
+void CheckFitInput(const std::vector<Dataset>& training, const std::vector<Dataset>& holdout, const RomFitOptions& o) {
   o.Validate();
   if (training.empty()) throw InputError("rom fit", "no training records");
   std::vector<Dataset> all = training;
   all.insert(all.end(), holdout.begin(), holdout.end());
   CheckCompatible(all, o.allow_mixed_models);
+  std::size_t samples = 0;
+  for (const Dataset& d : training) samples += d.record.size();
+  const int hi = o.order > 0 ? o.order : o.max_order;
+  const int np = static_cast<int>(aero::kRomPowers.size());
+  // Parameters of the largest model tried.
+  const int most = 7 * hi + 6 + (o.structure == RomStructure::kNonlinear ? 1 + 2 * np : 0);
+  if (samples < static_cast<std::size_t>(20 * most)) {
+    throw InputError(training.size() == 1 ? training[0].dir.string() : "the training records",
+                     fmt::format("{} samples are too few for a model of order {} ({} parameters): at least "
+                                 "20 per parameter ({}) are needed; give a longer record or a lower --order",
+                                 samples, hi, most, 20 * most));
+  }
+}
+
+RomFitSummary FitRom(const std::vector<Dataset>& training, const std::vector<Dataset>& holdout,
+                     const RomFitOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  CheckFitInput(training, holdout, o);
   Data data;
   data.a = training[0].manifest.elastic_axis;
   double s_cl = 0.0, s_cm = 0.0;
@@ -575,17 +591,8 @@ RomFitSummary FitRom(const std::vector<Dataset>& training, const std::vector<Dat
   }
   data.w_cl = s_cl > 0.0 ? 1.0 / std::sqrt(s_cl / data.samples) : 1.0;
   data.w_cm = s_cm > 0.0 ? 1.0 / std::sqrt(s_cm / data.samples) : 1.0;
-
   const int lo = o.order > 0 ? o.order : 1, hi = o.order > 0 ? o.order : o.max_order;
   const int np = static_cast<int>(aero::kRomPowers.size());
-  // Parameters of the largest model tried.
-  const int most = 7 * hi + 6 + (o.structure == RomStructure::kNonlinear ? 1 + 2 * np : 0);
-  if (data.samples < static_cast<std::size_t>(20 * most)) {
-    throw InputError(training.size() == 1 ? training[0].dir.string() : "the training records",
-                     fmt::format("{} samples are too few for a model of order {} ({} parameters): at least "
-                                 "20 per parameter ({}) are needed; give a longer record or a lower --order",
-                                 data.samples, hi, most, 20 * most));
-  }
   RomFitSummary out;
   const bool use_holdout = !data.holdout.empty();
   out.selection = use_holdout ? "held-out records" : "BIC";
@@ -602,7 +609,7 @@ RomFitSummary FitRom(const std::vector<Dataset>& training, const std::vector<Dat
     progress(fmt::format("linear, order {}", n));
     Shape shape;
     shape.order = n;
-    solved.push_back(Refine(data, shape, LinearStart(data, n), candidate_iterations, false));
+    solved.push_back(Refine(data, shape, LinearStart(data, n), candidate_iterations, o.tolerance, false));
     out.candidates.push_back(Evaluate(data, shape, solved.back()));
     ++step;
   }
@@ -625,7 +632,7 @@ RomFitSummary FitRom(const std::vector<Dataset>& training, const std::vector<Dat
           s.cm_used.push_back((cm_mask >> q) & 1);
         }
         progress("nonlinear, " + s.Terms());
-        solved.push_back(Refine(data, s, NonlinearStart(data, linear, s), candidate_iterations, false));
+        solved.push_back(Refine(data, s, NonlinearStart(data, linear, s), candidate_iterations, o.tolerance, false));
         out.candidates.push_back(Evaluate(data, s, solved.back()));
         shapes.push_back(s);
         ++step;
@@ -637,7 +644,7 @@ RomFitSummary FitRom(const std::vector<Dataset>& training, const std::vector<Dat
   out.candidates[chosen].chosen = true;
   // The chosen model once more, from its optimum, with the covariance.
   progress("covariance of the chosen model");
-  const Solved final = Refine(data, chosen_shape, solved[chosen].p, o.max_iterations, true);
+  const Solved final = Refine(data, chosen_shape, solved[chosen].p, o.max_iterations, o.tolerance, true);
   out.converged = final.converged;
   out.message = final.message;
   out.iterations = final.iterations;

@@ -12,12 +12,13 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 lco="${LCO:-$root/build/bin/lco}"
-out="$here/out"
-mkdir -p "$out"
-case=$root/models/nata.toml
+cd "$root"  # Relative paths, so that the nonlinear fit is byte for byte models/nata-sa.rom.json.
+out=studies/rom/out
+mkdir -p "$out/lco"
+case=models/nata.toml
 
 # 1. Ground truth.
-[ -f "$out/jones/campaign.json" ] || $lco train run "$here/jones/plan.toml" --out "$out/jones"
+[ -f "$out/jones/campaign.json" ] || $lco train run studies/rom/jones/plan.toml --out "$out/jones"
 rm -rf "$out/jones-fit"
 $lco rom fit "$out/jones" --out "$out/jones-fit" >"$out/jones-fit.log" 2>&1
 $lco rom info "$out/jones-fit/model.rom.json" --k 0.04:0.45:0.01 --json >"$out/jones-fit/info.json"
@@ -25,12 +26,12 @@ $lco rom info "$out/jones-fit/model.rom.json" --k 0.04:0.45:0.01 --json >"$out/j
 # 2. The SA ROMs (fits exit 1 when held-out records fail the pass marks: kept and reported).
 for s in linear nonlinear; do
   rm -rf "$out/$s"
-  $lco rom fit "$root/training/nata-sa" --structure $s --out "$out/$s" >"$out/$s.log" 2>&1 || true
+  $lco rom fit training/nata-sa --structure $s --out "$out/$s" >"$out/$s.log" 2>&1 || true
 done
 rm -rf "$out/floor"
-$lco rom fit "$root/training/nata-sa/records/both-multisine_U18_sa" --order 2 --out "$out/floor" \
+$lco rom fit training/nata-sa/records/both-multisine_U18_sa --order 2 --out "$out/floor" \
   >"$out/floor.log" 2>&1 || true
-cmp -s "$out/nonlinear/model.rom.json" "$root/models/nata-sa.rom.json" ||
+cmp -s "$out/nonlinear/model.rom.json" models/nata-sa.rom.json ||
   echo "note: models/nata-sa.rom.json differs from this run's nonlinear fit (dates, paths or a change)"
 
 # 3. LCOs by marching from the large release (alpha0 = 0.2 rad), as the RANS-coupled runs.

@@ -322,7 +322,9 @@ TEST(RomFit, AFitThatDoesNotConvergeSaysSo) {
   const Dataset d = PlantedRecord(PlantedLinear(), c, *Design(c, 0.2, 0.03, SignalType::kMultisine), 0.01, 2);
   RomFitOptions o;
   o.order = 2;
-  o.max_iterations = 1;
+  // No tolerance can be met: Ceres stops at the iteration limit.
+  o.tolerance = 0.0;
+  o.max_iterations = 3;
   const RomFitSummary s = FitRom({d}, {}, o);
   EXPECT_FALSE(s.converged);
   EXPECT_FALSE(s.message.empty());

@@ -62,7 +62,8 @@ struct RomParameters {
   std::vector<Eigen::Matrix<double, 2, 3>> c;  // One per pole.
   // Nonlinear part (structure kNonlinear).
   double lambda_phi = 0.0;
-  // cl_terms[p], cm_terms[p]: the coefficient of phi^kRomPowers[p], and whether it is in the model.
+  // cl_poly[p], cm_poly[p]: the coefficient of phi^kRomPowers[p]; cl_used[p], cm_used[p]: whether
+  // the term is in the model.
   std::vector<double> cl_poly, cm_poly;
   std::vector<bool> cl_used, cm_used;
 

@@ -52,6 +52,10 @@ struct RomFitOptions {
   int max_order = 4;
   bool allow_mixed_models = false;  // Records of different flow models in one fit.
   int max_iterations = 200;         // Of each Ceres solve.
+  // Convergence of Ceres: the relative change of the cost per iteration (Ceres's
+  // function_tolerance; the gradient and parameter tolerances are 1e-2 of it). Stricter stops
+  // crawl to the iteration limit on RANS records, whose optimum is flat.
+  double tolerance = 1e-8;
   // The pass marks of held-out records (NRMSE of CL, CM): the selection minimises the sum of the
   // held-out NRMSEs over them.
   double pass_nrmse_cl = 0.02, pass_nrmse_cm = 0.05;
@@ -94,6 +98,9 @@ struct RomFitSummary {
 // slowest pole of the grid).
 RomFitSummary FitRom(const std::vector<Dataset>& training, const std::vector<Dataset>& holdout,
                      const RomFitOptions& options);
+// The input checks of FitRom alone (a command makes them before it prepares its output folder).
+void CheckFitInput(const std::vector<Dataset>& training, const std::vector<Dataset>& holdout,
+                   const RomFitOptions& options);
 
 // The ROM's prediction of a record, as validation reads it.
 struct RomPrediction {

@@ -1,4 +1,4 @@
-// Templates of rom/model.h.
+// Templates of aero/rom_model.h.
 #pragma once
 
 #include <algorithm>
