@@ -3,7 +3,8 @@
 # in one run on one machine (ratios; the machine is noisy, so the absolute seconds are not the
 # result). Times:
 #   - the ROM bifurcation diagram over 10-24 m/s (lco branch: both branches, folds, Floquet
-#     multipliers, the marched seeds and 3 marching checks), best of 3;
+#     multipliers and the marched seeds; no marching checks, which lco branch's default adds and
+#     the demo runs), best of 3, the plots included;
 #   - the nonlinear fit of the shipped ROM (lco rom fit training/nata-sa);
 #   - a RANS-coupled run's first second at 18 m/s from alpha0 = 0.2 rad (246 steps of the LCO
 #     transient), scaled to the 2952 steps of a 12 s LCO run (the runs of studies/nata-rans);
@@ -20,7 +21,7 @@ best=1e9
 for i in 1 2 3; do
   t0=$(now)
   $lco branch "$root/models/nata.toml" --aero "rom:$root/models/nata-sa.rom.json" --from 10 --to 24 \
-    --check-marching 3 --no-plots --out "$tmp/branch" >/dev/null 2>&1
+    --check-marching 0 --out "$tmp/branch" >/dev/null 2>&1
   t=$(awk -v a="$t0" -v b="$(now)" 'BEGIN{print b-a}')
   best=$(awk -v a="$best" -v b="$t" 'BEGIN{print (b<a)?b:a}')
 done

@@ -39,7 +39,7 @@ models=("theodorsen" "quasi-steady" "rom:$out/linear/model.rom.json" "rom:$out/n
         "rom:$out/floor/model.rom.json" "rom:$out/jones-fit/model.rom.json")
 names=(theodorsen quasi-steady linear nonlinear floor jones-fit)
 for i in "${!models[@]}"; do
-  for u in 16 16.25 16.5 17 18 20 22 26; do
+  for u in 16 16.25 16.5 17 18 20 22 26; do  # the RANS-coupled velocities
     d="$out/lco/${names[$i]}-$u"
     rm -rf "$d"
     $lco simulate "$case" --aero "${models[$i]}" --velocity $u --alpha0 0.2 --h0 0 --t-end 40 --no-plots \
