@@ -4,7 +4,7 @@
 # result). Times:
 #   - the ROM bifurcation diagram over 10-24 m/s (lco branch: both branches, folds, Floquet
 #     multipliers and the marched seeds; no marching checks, which lco branch's default adds and
-#     the demo runs), best of 3, the plots included;
+#     the demo runs), best of 3, without and with its plots;
 #   - the nonlinear fit of the shipped ROM (lco rom fit training/nata-sa);
 #   - a RANS-coupled run's first second at 18 m/s from alpha0 = 0.2 rad (246 steps of the LCO
 #     transient), scaled to the 2952 steps of a 12 s LCO run (the runs of studies/nata-rans);
@@ -17,14 +17,20 @@ lco="${LCO:-$root/build/bin/lco}"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 now() { date +%s.%N; }
-best=1e9
-for i in 1 2 3; do
-  t0=$(now)
-  $lco branch "$root/models/nata.toml" --aero "rom:$root/models/nata-sa.rom.json" --from 10 --to 24 \
-    --check-marching 0 --out "$tmp/branch" >/dev/null 2>&1
-  t=$(awk -v a="$t0" -v b="$(now)" 'BEGIN{print b-a}')
-  best=$(awk -v a="$best" -v b="$t" 'BEGIN{print (b<a)?b:a}')
-done
+diagram() {  # best wall time of 3 runs of lco branch with the given extra flags
+  local best=1e9 t t0
+  for i in 1 2 3; do
+    rm -rf "$tmp/branch"
+    t0=$(now)
+    $lco branch "$root/models/nata.toml" --aero "rom:$root/models/nata-sa.rom.json" --from 10 --to 24 \
+      --check-marching 0 "$@" --out "$tmp/branch" >/dev/null 2>&1
+    t=$(awk -v a="$t0" -v b="$(now)" 'BEGIN{print b-a}')
+    best=$(awk -v a="$best" -v b="$t" 'BEGIN{print (b<a)?b:a}')
+  done
+  echo "$best"
+}
+best=$(diagram --no-plots)
+plotted=$(diagram)
 t0=$(now)
 $lco rom fit "$root/training/nata-sa" --structure nonlinear --no-plots --out "$tmp/fit" >/dev/null 2>&1 || true
 fit=$(awk -v a="$t0" -v b="$(now)" 'BEGIN{print b-a}')
@@ -36,11 +42,12 @@ steps=$(python3 -c "import json;print(json.load(open('$tmp/couple/summary.json')
 campaign=$(python3 -c "
 import json;c=json.load(open('$root/training/nata-sa/campaign.json'))
 print(c['record_seconds_total'])")
-python3 - "$best" "$fit" "$couple" "$steps" "$campaign" <<'PY'
+python3 - "$best" "$fit" "$couple" "$steps" "$campaign" "$plotted" <<'PY'
 import sys
-diagram, fit, couple, steps, campaign = map(float, sys.argv[1:])
+diagram, fit, couple, steps, campaign, plotted = map(float, sys.argv[1:])
 run = couple / steps * 2952
-print(f"ROM bifurcation diagram 10-24 m/s (best of 3):   {diagram:10.3f} s")
+print(f"ROM bifurcation diagram 10-24 m/s (best of 3):   {diagram:10.3f} s  (result files, no plots)")
+print(f"  the same with its two PNG plots:               {plotted:10.3f} s  (ratios below: {run * 100 / plotted:.3g} for the sweep)")
 print(f"ROM fit (nonlinear, 9 + 2 records):              {fit:10.3f} s")
 print(f"RANS-coupled run, {steps:.0f} steps measured:          {couple:10.1f} s")
 print(f"  one 12 s RANS-coupled LCO run (2952 steps):    {run:10.0f} s")
