@@ -196,6 +196,21 @@ TEST_F(CaseWithRom, AnotherSemichordIsAWarning) {
   EXPECT_PRED2(Contains, c.warnings[0], "0.1064 m");
 }
 
+TEST_F(CaseWithRom, ARomItsFitDidNotStandBehindIsAWarning) {
+  aero::RomFile rom = testing::JonesWagnerRom(-0.4);
+  rom.metrics = {{"converged", false},
+                 {"validation", {{"passed", false}, {"max_nrmse_cl", 0.02}, {"max_nrmse_cm", 0.05}}}};
+  aero::WriteRom(dir_ / "cases" / "weak.rom.json", rom);
+  const Case c = LoadCase(WriteCase(WithAeroModel("rom:weak.rom.json")));
+  ASSERT_EQ(c.warnings.size(), 2u);
+  EXPECT_PRED2(Contains, c.warnings[0], "did not converge");
+  EXPECT_PRED2(Contains, c.warnings[1], "missed its pass marks");
+  // A model that passed says nothing.
+  rom.metrics = {{"converged", true}, {"validation", {{"passed", true}}}};
+  aero::WriteRom(dir_ / "cases" / "good.rom.json", rom);
+  EXPECT_TRUE(LoadCase(WriteCase(WithAeroModel("rom:good.rom.json"))).warnings.empty());
+}
+
 TEST_F(CaseWithRom, TheFingerprintFollowsTheRomFilesBytes) {
   const fs::path path = WriteCase(WithAeroModel("rom:jw.rom.json"));
   const auto a = ResolvedValues(LoadCase(path));
