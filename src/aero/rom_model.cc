@@ -166,6 +166,19 @@ class Reader {
 
 }  // namespace
 
+nlohmann::json EnvelopeJson(const RomEnvelope& e) {
+  return {{"max_alpha_rad", e.max_alpha},       {"max_plunge_over_b", e.max_plunge},
+          {"k_min", e.k_min},                   {"k_max", e.k_max},
+          {"velocity_min_m_s", e.velocity_min}, {"velocity_max_m_s", e.velocity_max},
+          {"reynolds_min", e.reynolds_min},     {"reynolds_max", e.reynolds_max}};
+}
+
+std::vector<double> StandardErrors(const RomFile& rom) {
+  std::vector<double> se;
+  for (int i = 0; i < rom.covariance.rows(); ++i) se.push_back(std::sqrt(std::max(0.0, rom.covariance(i, i))));
+  return se;
+}
+
 void WriteRom(const std::filesystem::path& path, const RomFile& rom) {
   const RomParameters& p = rom.parameters;
   nlohmann::json j;
@@ -205,20 +218,14 @@ void WriteRom(const std::filesystem::path& path, const RomFile& rom) {
   par["names"] = p.PackedNames();
   par["values"] = p.Pack();
   if (rom.covariance.size() > 0) {
-    std::vector<double> se;
-    for (int i = 0; i < rom.covariance.rows(); ++i) se.push_back(std::sqrt(std::max(0.0, rom.covariance(i, i))));
-    par["standard_errors"] = se;
+    par["standard_errors"] = StandardErrors(rom);
     par["covariance"] = MatrixJson(rom.covariance);
   } else {
     par["standard_errors"] = nullptr;
     par["covariance"] = nullptr;
   }
   j["parameters"] = par;
-  const RomEnvelope& e = rom.envelope;
-  j["envelope"] = {{"max_alpha_rad", e.max_alpha}, {"max_plunge_over_b", e.max_plunge},
-                   {"k_min", e.k_min},           {"k_max", e.k_max},
-                   {"velocity_min_m_s", e.velocity_min}, {"velocity_max_m_s", e.velocity_max},
-                   {"reynolds_min", e.reynolds_min},     {"reynolds_max", e.reynolds_max}};
+  j["envelope"] = EnvelopeJson(rom.envelope);
   j["datasets"] = rom.datasets.is_null() ? nlohmann::json::array() : rom.datasets;
   j["metrics"] = rom.metrics.is_null() ? nlohmann::json::object() : rom.metrics;
   WriteFileAtomically(path, j.dump(1) + "\n");

@@ -26,13 +26,6 @@ nlohmann::json ResponseJson(const aero::FrequencyPoint& f) {
           {"cm_plunge_gain", std::abs(f.cm_plunge)},       {"cm_plunge_phase_deg", Deg(f.cm_plunge)}};
 }
 
-nlohmann::json EnvelopeJson(const aero::RomEnvelope& e) {
-  return {{"max_alpha_rad", e.max_alpha},        {"max_plunge_over_b", e.max_plunge},
-          {"k_min", e.k_min},                    {"k_max", e.k_max},
-          {"velocity_min_m_s", e.velocity_min},  {"velocity_max_m_s", e.velocity_max},
-          {"reynolds_min", e.reynolds_min},      {"reynolds_max", e.reynolds_max}};
-}
-
 // predictions/NAME.csv and plots/NAME.png of one record.
 void WritePrediction(const OutputFolder& out, const rom::RomPrediction& p, bool plots) {
   fs::create_directories(out.path() / "predictions");
@@ -180,8 +173,7 @@ void WriteRomFit(const OutputFolder& out, const rom::RomFitSummary& s, const std
   nlohmann::json params;
   params["names"] = par.PackedNames();
   params["values"] = par.Pack();
-  std::vector<double> se;
-  for (int i = 0; i < rom.covariance.rows(); ++i) se.push_back(std::sqrt(std::max(0.0, rom.covariance(i, i))));
+  const std::vector<double> se = aero::StandardErrors(rom);
   params["standard_errors"] = se.empty() ? nlohmann::json(nullptr) : nlohmann::json(se);
   WriteJson(out / "fit.json",
             {{"command", CommandLine()},
@@ -200,7 +192,7 @@ void WriteRomFit(const OutputFolder& out, const rom::RomFitSummary& s, const std
              {"parameters", params},
              {"candidates", cands},
              {"records", records},
-             {"envelope", EnvelopeJson(rom.envelope)},
+             {"envelope", aero::EnvelopeJson(rom.envelope)},
              {"validation", rom.metrics["validation"]}});
   for (const auto& p : train_p) WritePrediction(out, p, plots);
   for (const auto& p : hold_p) WritePrediction(out, p, plots);
@@ -294,7 +286,7 @@ nlohmann::json RomInfoJson(const aero::RomFile& rom, const std::vector<double>& 
           {"nonlinear_terms", terms},
           {"section", {{"semichord_m", rom.section.semichord}, {"elastic_axis", rom.section.elastic_axis},
                        {"flow_model", rom.section.flow_model}}},
-          {"envelope", EnvelopeJson(rom.envelope)},
+          {"envelope", aero::EnvelopeJson(rom.envelope)},
           {"frequency_response", fr},
           {"metrics", rom.metrics}};
 }

@@ -65,19 +65,16 @@ Dataset PlantedRecord(const RomParameters& p, const config::Case& c, const Excit
   m.time_step = kDt;
   m.signal = design.Description();
   DatasetRecord& r = d.record;
-  for (int n = 0; n * kDt <= design.duration(); ++n) {
-    const double t = n * kDt;
-    const cfd::MotionSample s = design.At(t);
-    r.t.push_back(t);
-    r.s.push_back(m.velocity * t / m.semichord);
-    r.h.push_back(s.h);
-    r.alpha.push_back(s.alpha);
-    r.hdot.push_back(s.h_dot);
-    r.alphadot.push_back(s.alpha_dot);
-    r.hddot.push_back(s.h_ddot);
-    r.alphaddot.push_back(s.alpha_ddot);
-    r.cd.push_back(0.0);
-  }
+  const MotionTable motion = Sample(design, design.duration(), 1.0 / kDt);
+  r.t = motion.t;
+  r.h = motion.h;
+  r.alpha = motion.alpha;
+  r.hdot = motion.hdot;
+  r.alphadot = motion.alphadot;
+  r.hddot = motion.hddot;
+  r.alphaddot = motion.alphaddot;
+  for (double t : r.t) r.s.push_back(m.velocity * t / m.semichord);
+  r.cd.assign(r.t.size(), 0.0);
   const std::vector<double> zero(r.size(), 0.0);
   const aero::ReducedRecord red = aero::ReduceRecord(r.alpha, r.hdot, r.alphadot, r.hddot, r.alphaddot, zero, zero,
                                                      m.velocity, kDt, m.semichord, m.elastic_axis);

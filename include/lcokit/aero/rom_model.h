@@ -111,6 +111,10 @@ struct RomFile {
 };
 
 void WriteRom(const std::filesystem::path& path, const RomFile& rom);
+// The envelope as the file holds it (also what fit.json and lco rom info show).
+nlohmann::json EnvelopeJson(const RomEnvelope& envelope);
+// The standard errors of Pack() (square roots of the covariance's diagonal); empty without one.
+std::vector<double> StandardErrors(const RomFile& rom);
 // Reads and checks a ROM file: InputError("FILE: KEY", ...) for a missing key, a wrong type, a
 // non-finite number, a pole that is not positive, a matrix of the wrong size.
 RomFile ReadRom(const std::filesystem::path& path);
