@@ -26,6 +26,12 @@ find_package(fmt REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 find_package(OpenMP REQUIRED)  # Both cores for the flow solver (libgomp comes with g++).
+find_package(SQLiteCpp REQUIRED)  # The sweep store (Debian libsqlitecpp-dev).
+# Distributed sweeps (Debian libopenmpi-dev); optional: without it `lco sweep` runs threads only.
+option(LCOKIT_WITH_MPI "Build the MPI sweep runner" ON)
+if(LCOKIT_WITH_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
 
 add_library(lcokit_warnings INTERFACE)
 target_compile_options(lcokit_warnings INTERFACE -Wall -Wextra)
@@ -35,7 +41,8 @@ target_compile_options(lcokit_warnings INTERFACE -Wall -Wextra)
 #   structure, aero, cfd -> coupling -> march -> hb (with continuation)
 #   march, coupling, cfd -> config (the case file and the Options it gives)
 #   config, march -> rom (training datasets, excitation design, importers, campaigns, ROMs)
-#   config, hb, fit, rom -> io (output folders, result files, plots, reports) -> cli.
+#   config, hb -> sweep (batch sweeps: spec, sampling, the SQLite store, threads and MPI)
+#   config, hb, fit, rom, sweep -> io (output folders, result files, plots, reports) -> cli.
 function(lcokit_module name)
   cmake_parse_arguments(M "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${name}/*.cc)
@@ -63,7 +70,14 @@ lcokit_module(config DEPS lcokit::march lcokit::coupling lcokit::cfd
 lcokit_module(fit DEPS lcokit::core PRIVATE_DEPS Ceres::ceres NLopt::nlopt)
 lcokit_module(rom DEPS lcokit::config lcokit::march nlohmann_json::nlohmann_json
   PRIVATE_DEPS PkgConfig::FFTW3 tomlplusplus::tomlplusplus NLopt::nlopt)
-lcokit_module(io DEPS lcokit::config lcokit::hb lcokit::fit lcokit::rom nlohmann_json::nlohmann_json)
+lcokit_module(sweep DEPS lcokit::config lcokit::hb nlohmann_json::nlohmann_json
+  PRIVATE_DEPS SQLiteCpp tomlplusplus::tomlplusplus Boost::boost)
+if(MPI_CXX_FOUND)
+  target_link_libraries(lcokit_sweep PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(lcokit_sweep PRIVATE LCOKIT_HAVE_MPI=1)
+endif()
+lcokit_module(io DEPS lcokit::config lcokit::hb lcokit::fit lcokit::rom lcokit::sweep
+  nlohmann_json::nlohmann_json)
 lcokit_module(cli DEPS lcokit::io PRIVATE_DEPS CLI11::CLI11)
 
 add_executable(lco ${CMAKE_SOURCE_DIR}/src/cli/main/lco_main.cc)

@@ -70,5 +70,6 @@ void AddTrainDesignCommand(CLI::App* train, int* exit_code);  // train_design.cc
 void AddTrainRunCommand(CLI::App* train, int* exit_code);     // train_run.cc
 void AddTrainImportCommand(CLI::App* train, int* exit_code);  // train_import.cc
 void AddRomCommands(CLI::App& app, int* exit_code);      // rom.cc (lco rom fit, validate, info)
+void AddSweepCommand(CLI::App& app, int* exit_code);     // sweep.cc (lco sweep, export, status)
 
 }  // namespace lcokit::cli

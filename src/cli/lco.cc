@@ -70,6 +70,7 @@ int Main(int argc, char** argv) {
   AddCoupleCommand(app, &exit_code);
   AddTrainCommands(app, &exit_code);
   AddRomCommands(app, &exit_code);
+  AddSweepCommand(app, &exit_code);
   CheckCommandName(app, argc, argv);
   try {
     app.parse(argc, argv);

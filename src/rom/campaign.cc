@@ -13,6 +13,7 @@
 #include <toml++/toml.h>
 
 #include "lcokit/config/setup.h"
+#include "lcokit/config/toml_reading.h"
 #include "lcokit/core/error.h"
 #include "lcokit/rom/dataset.h"
 #include "lcokit/rom/training_run.h"
@@ -20,70 +21,14 @@
 namespace lcokit::rom {
 namespace {
 
+using config::toml_reading::CheckKeys;
+using config::toml_reading::NumberOf;
+using config::toml_reading::NumbersOf;
+using config::toml_reading::TextOf;
+using config::toml_reading::TextsOf;
+using config::toml_reading::Where;
+
 using Clock = std::chrono::steady_clock;
-
-std::string Where(const std::filesystem::path& source, const std::string& key) {
-  return source.string() + ":" + key;
-}
-
-// A table's keys must be known ones.
-void CheckKeys(const toml::table& t, const std::set<std::string>& known, const std::filesystem::path& source,
-               const std::string& prefix) {
-  for (const auto& [k, v] : t) {
-    const std::string key(k.str());
-    if (!known.count(key)) {
-      std::string list;
-      for (const auto& n : known) list += (list.empty() ? "" : ", ") + n;
-      throw InputError(Where(source, prefix + key), "unknown key (known: " + list + ")");
-    }
-  }
-}
-
-double NumberOf(const toml::table& t, const std::string& key, double fallback,
-                const std::filesystem::path& source, const std::string& prefix) {
-  const toml::node* n = t.get(key);
-  if (n == nullptr) return fallback;
-  if (auto f = n->as_floating_point()) return f->get();
-  if (auto i = n->as_integer()) return static_cast<double>(i->get());
-  throw InputError(Where(source, prefix + key), "is not a number");
-}
-
-std::string TextOf(const toml::table& t, const std::string& key, const std::string& fallback,
-                   const std::filesystem::path& source, const std::string& prefix) {
-  const toml::node* n = t.get(key);
-  if (n == nullptr) return fallback;
-  if (auto s = n->as_string()) return s->get();
-  throw InputError(Where(source, prefix + key), "is not a string");
-}
-
-std::vector<double> NumbersOf(const toml::table& t, const std::string& key,
-                              const std::filesystem::path& source, const std::string& prefix) {
-  std::vector<double> out;
-  const toml::node* n = t.get(key);
-  if (n == nullptr) return out;
-  const toml::array* a = n->as_array();
-  if (a == nullptr) throw InputError(Where(source, prefix + key), "is not an array of numbers");
-  for (const toml::node& e : *a) {
-    if (auto f = e.as_floating_point()) out.push_back(f->get());
-    else if (auto i = e.as_integer()) out.push_back(static_cast<double>(i->get()));
-    else throw InputError(Where(source, prefix + key), "is not an array of numbers");
-  }
-  return out;
-}
-
-std::vector<std::string> TextsOf(const toml::table& t, const std::string& key,
-                                 const std::filesystem::path& source, const std::string& prefix) {
-  std::vector<std::string> out;
-  const toml::node* n = t.get(key);
-  if (n == nullptr) return out;
-  const toml::array* a = n->as_array();
-  if (a == nullptr) throw InputError(Where(source, prefix + key), "is not an array of strings");
-  for (const toml::node& e : *a) {
-    if (auto s = e.as_string()) out.push_back(s->get());
-    else throw InputError(Where(source, prefix + key), "is not an array of strings");
-  }
-  return out;
-}
 
 // The coupled-run step of a case: coupling.time_step, or steps_per_cycle per period of the
 // highest in-vacuo mode (lco couple's).
@@ -114,13 +59,7 @@ checkpoint::Fingerprint FingerprintOf(const CampaignRecord& r, double duration) 
 }  // namespace
 
 CampaignPlan ParseCampaignPlan(const std::string& text, const std::filesystem::path& source) {
-  toml::table root;
-  try {
-    root = toml::parse(text, source.string());
-  } catch (const toml::parse_error& e) {
-    const auto& at = e.source().begin;
-    throw InputError(fmt::format("{}:{}:{}", source.string(), at.line, at.column), std::string(e.description()));
-  }
+  const toml::table root = config::toml_reading::Parse(text, source);
   CheckKeys(root, {"campaign", "design"}, source, "");
   const toml::table* campaign = root.get_as<toml::table>("campaign");
   if (campaign == nullptr) throw InputError(Where(source, "campaign"), "required table is missing");
