@@ -26,15 +26,7 @@ struct CoupleFlags {
 // The case with the flags applied; the model decides which module takes the flow.
 std::vector<config::Override> CoupleOverrides(const CoupleFlags& f, const std::string& model) {
   std::vector<config::Override> overrides = f.march.Overrides();
-  if (config::IsAnalyticFlowModel(model)) {
-    overrides.push_back(config::Override::Word("aero.model", model, "--model"));
-  } else {
-    if (model != "euler" && model != "laminar" && model != "sa" && model != "sst" && model != "ke")
-      throw InputError("--model", fmt::format("\"{}\" is not one of sa, sst, ke, laminar, euler, "
-                                              "quasi-steady, theodorsen, rom:FILE",
-                                              model));
-    overrides.push_back(config::Override::Word("cfd.model", model, "--model"));
-  }
+  overrides.push_back(config::CoupledModelOverride(model, "--model"));
   return overrides;
 }
 
@@ -44,21 +36,11 @@ int CommandCouple(const CoupleFlags& f) {
   const config::Case c = config::LoadCase(f.case_path, overrides);
   config::RequirePositiveVelocity(c, "a coupled run");
   const structure::NataStructure structure = config::MakeStructure(c);
-  // Time step: the case's, or steps_per_cycle per period of the highest in-vacuo mode.
-  const double f_max = structure.InVacuoModes().frequency_hz.maxCoeff();
-  const double dt = c.coupling.time_step > 0.0 ? c.coupling.time_step
-                                               : 1.0 / (c.coupling.steps_per_cycle * f_max);
-  march::CoupledRunOptions o;
-  o.steps = static_cast<int>(std::llround(c.simulation.t_end / dt));
-  if (o.steps < 1 || o.steps > 10000000)
-    throw InputError(c.source + ":coupling.time_step",
-                     fmt::format("{} steps of {:g} s over {:g} s", o.steps, dt, c.simulation.t_end));
-  o.coupling = config::CouplingOptionsOf(c, dt);
-  o.y0 = Eigen::Vector4d(c.simulation.h0, c.simulation.alpha0, 0.0, 0.0);
+  march::CoupledRunOptions o = config::CoupledRunOptionsOf(c);
+  const double dt = o.coupling.dt;
   o.checkpoint = std::filesystem::path(f.out) / "checkpoint.bin";
   o.fingerprint = CaseFingerprint(c).Add("--model", model);
   o.resume = f.resume;
-  o.checkpoint_every = c.coupling.checkpoint_every;
   o.stop_after = f.stop_after;
   io::Progress settling("couple: settling the flow at the release", 2.0);
   config::CoupledFlow flow = config::MakeCoupledFlow(c, model, dt, [&](const cfd::IterationRecord& r) {

@@ -121,6 +121,34 @@ std::string CfdFlowLabel(const std::string& model) {
   return "RANS " + model;
 }
 
+double CoupledTimeStepOf(const Case& c) {
+  if (c.coupling.time_step > 0.0) return c.coupling.time_step;
+  const double f_max = MakeStructure(c).InVacuoModes().frequency_hz.maxCoeff();
+  return 1.0 / (c.coupling.steps_per_cycle * f_max);
+}
+
+march::CoupledRunOptions CoupledRunOptionsOf(const Case& c) {
+  const double dt = CoupledTimeStepOf(c);
+  march::CoupledRunOptions o;
+  const double steps = std::round(c.simulation.t_end / dt);
+  if (!(steps >= 1 && steps <= 1e7))
+    throw InputError(c.source + ":coupling.time_step",
+                     fmt::format("{} steps of {:g} s over {:g} s (at most 1e7)", steps, dt, c.simulation.t_end));
+  o.steps = static_cast<int>(steps);
+  o.coupling = CouplingOptionsOf(c, dt);
+  o.y0 = Eigen::Vector4d(c.simulation.h0, c.simulation.alpha0, 0.0, 0.0);
+  o.checkpoint_every = c.coupling.checkpoint_every;
+  return o;
+}
+
+Override CoupledModelOverride(const std::string& model, const std::string& origin) {
+  if (IsAnalyticFlowModel(model)) return Override::Word("aero.model", model, origin);
+  if (model != "euler" && model != "laminar" && model != "sa" && model != "sst" && model != "ke")
+    throw InputError(origin, fmt::format("\"{}\" is not one of sa, sst, ke, laminar, euler, quasi-steady, "
+                                         "theodorsen, rom:FILE", model));
+  return Override::Word("cfd.model", model, origin);
+}
+
 bool IsAnalyticFlowModel(const std::string& model) {
   return model == "quasi-steady" || model == "theodorsen" || model.rfind("rom:", 0) == 0;
 }

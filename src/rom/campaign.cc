@@ -30,14 +30,6 @@ using config::toml_reading::Where;
 
 using Clock = std::chrono::steady_clock;
 
-// The coupled-run step of a case: coupling.time_step, or steps_per_cycle per period of the
-// highest in-vacuo mode (lco couple's).
-double CoupledTimeStep(const config::Case& c) {
-  if (c.coupling.time_step > 0.0) return c.coupling.time_step;
-  const double f_max = config::MakeStructure(c).InVacuoModes().frequency_hz.maxCoeff();
-  return 1.0 / (c.coupling.steps_per_cycle * f_max);
-}
-
 std::string RecordName(const std::string& design, double velocity, const std::string& model) {
   return fmt::format("{}_U{:g}_{}", design, velocity, model);
 }
@@ -143,7 +135,7 @@ CampaignPlan ParseCampaignPlan(const std::string& text, const std::filesystem::p
           std::replace(key.begin(), key.end(), '-', '_');
           throw InputError(Where(source, prefix + key), err.complaint());
         }
-        r.time_step = time_step > 0.0 ? time_step : CoupledTimeStep(r.c);
+        r.time_step = time_step > 0.0 ? time_step : config::CoupledTimeStepOf(r.c);
         plan.records.push_back(std::move(r));
       }
     }

@@ -7,7 +7,9 @@
 #include <chrono>
 #include <cmath>
 
+#include "lcokit/config/setup.h"
 #include "lcokit/core/error.h"
+#include "lcokit/march/coupled_run.h"
 #include "lcokit/march/simulate.h"
 
 namespace lcokit::sweep {
@@ -135,6 +137,14 @@ PointRow RunPoint(const SweepSpec& spec, std::int64_t index) {
         return finish(PointStatus::kFailed, why);
       }
       row.outputs = BranchOutputs(s, spec.branch.from, spec.branch.to, spec.envelope_points);
+    } else if (spec.analysis == Analysis::kCouple) {
+      config::RequirePositiveVelocity(c, "a coupled run");
+      const march::CoupledRunOptions o = config::CoupledRunOptionsOf(c);
+      config::CoupledFlow flow = config::MakeCoupledFlow(c, spec.couple_model, o.coupling.dt);
+      const march::CoupledRunSummary r = march::RunCoupled(config::MakeStructure(c), std::move(flow.module), o);
+      if (r.initial_diverged) return finish(PointStatus::kFailed, "the flow could not be settled at the release");
+      row.outputs = SimulateOutputs(r.result, &failure);
+      if (!failure.empty()) return finish(PointStatus::kFailed, failure);
     } else {
       const coupling::AeroelasticSystem system = config::MakeSystem(c);
       const march::SimulationResult r = march::Simulate(system, config::ReleaseStateOf(c, system), c.simulation.t_end,

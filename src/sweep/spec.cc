@@ -12,6 +12,7 @@
 #include <random>
 #include <sstream>
 
+#include "lcokit/config/setup.h"
 #include "lcokit/config/toml_reading.h"
 #include "lcokit/core/checkpoint_file.h"
 #include "lcokit/core/error.h"
@@ -331,7 +332,13 @@ void ReadAnalysis(const toml::table* t, const std::filesystem::path& source, Swe
       throw InputError(Where(source, p + "envelope-points"), fmt::format("{} is not a whole number in [2, 10000]", n));
     s->envelope_points = static_cast<int>(n);
   } else {
-    CheckKeys(a, {"velocity", "aero", "structure", "damping", "integrator", "set", "h0", "alpha0", "t-end"}, source, p);
+    if (s->analysis == Analysis::kCouple) {
+      CheckKeys(a, {"velocity", "model", "structure", "damping", "set", "h0", "alpha0", "t-end"}, source, p);
+      s->couple_model = TextOf(a, "model", s->couple_model, source, p);
+      s->overrides.push_back(config::CoupledModelOverride(s->couple_model, Where(source, p + "model")));
+    } else {
+      CheckKeys(a, {"velocity", "aero", "structure", "damping", "integrator", "set", "h0", "alpha0", "t-end"}, source, p);
+    }
     word("integrator", "simulation.integrator");
     number("velocity", "flow.velocity");
     number("h0", "simulation.h0");
@@ -342,7 +349,14 @@ void ReadAnalysis(const toml::table* t, const std::filesystem::path& source, Swe
 
 }  // namespace
 
-std::string ToString(Analysis a) { return a == Analysis::kBranch ? "branch" : "simulate"; }
+std::string ToString(Analysis a) {
+  switch (a) {
+    case Analysis::kBranch: return "branch";
+    case Analysis::kSimulate: return "simulate";
+    case Analysis::kCouple: return "couple";
+  }
+  return "?";
+}
 std::string ToString(Design d) {
   switch (d) {
     case Design::kRandom: return "random";
@@ -434,10 +448,8 @@ SweepSpec ReadSweepSpec(const std::filesystem::path& path) {
   const std::string analysis = TextOf(*sweep, "analysis", "branch", path, "sweep.");
   if (analysis == "branch") s.analysis = Analysis::kBranch;
   else if (analysis == "simulate") s.analysis = Analysis::kSimulate;
-  else if (analysis == "couple")
-    throw InputError(Where(path, "sweep.analysis"), "\"couple\" (RANS-coupled points) is not available in sweeps yet; "
-                                                    "use branch or simulate");
-  else throw InputError(Where(path, "sweep.analysis"), fmt::format("\"{}\" is not branch or simulate", analysis));
+  else if (analysis == "couple") s.analysis = Analysis::kCouple;
+  else throw InputError(Where(path, "sweep.analysis"), fmt::format("\"{}\" is not branch, simulate or couple", analysis));
   const double samples = NumberOf(*sweep, "samples", 0.0, path, "sweep.");
   if (!(samples >= 0 && samples <= 1e7 && samples == std::floor(samples)))
     throw InputError(Where(path, "sweep.samples"), fmt::format("{} is not a whole number in [0, 1e7]", samples));

@@ -55,6 +55,27 @@ TEST_F(SweepCli, AGridPointIsTheSingleCommandsResult) {
   EXPECT_PRED2(Contains, status.out, "2 done, 0 failed, 0 skipped, 0 remaining of 2 points");
 }
 
+TEST_F(SweepCli, ACouplePointIsLcoCouplesRun) {
+  // The coupled scheme with the analytic Jones-Wagner flow module (fast): as lco couple runs it.
+  const fs::path spec = Write("c.toml", "[sweep]\ncase = \"" + std::string(LCOKIT_SOURCE_DIR) +
+                                            "/models/nata.toml\"\nanalysis = \"couple\"\n[analysis]\n"
+                                            "model = \"theodorsen\"\nvelocity = 20.0\nalpha0 = 0.2\nh0 = 0.0\nt-end = 8.0\n"
+                                            "[[factor]]\nkey = \"structure.friction_moment\"\nvalues = [0.0]\n");
+  const Result r = Run({"sweep", spec.string(), "--no-plots", "--out", (tmp_ / "sw").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json rows = nlohmann::json::parse(Export(tmp_ / "sw", "json"));
+  const Result single = Run({"couple", std::string(LCOKIT_SOURCE_DIR) + "/models/nata.toml", "--model", "theodorsen",
+                             "--velocity", "20", "--alpha0", "0.2", "--h0", "0", "--t-end", "8", "--set",
+                             "structure.friction_moment=0", "--no-plots", "--out", (tmp_ / "single").string()});
+  ASSERT_EQ(single.code, 0) << single.err;
+  const nlohmann::json s = nlohmann::json::parse(ReadFile(tmp_ / "single" / "summary.json"));
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0]["verdict"], s["verdict"]);
+  ASSERT_EQ(s["verdict"], "LCO");  // Jones-Wagner at 20 m/s settles within 8 s.
+  for (const char* key : {"pitch_amplitude_rad", "plunge_amplitude_m", "frequency_hz", "growth_per_cycle"})
+    EXPECT_EQ(rows[0][key].get<double>(), s[key].get<double>()) << key;
+}
+
 TEST_F(SweepCli, AKilledSweepRerunEndsAsAnUninterruptedOneWithThreadsAndMpi) {
   const fs::path spec = Spec("s.toml");
   const Result whole = Run({"sweep", spec.string(), "--jobs", "2", "--no-plots", "--out", (tmp_ / "whole").string()});

@@ -201,7 +201,8 @@ TEST_F(SweepTest, BadSpecsAreOneLineNamingTheFileAndKey) {
       {head + "sample = 3\n", "sweep.sample: unknown key"},
       {"[sweep]\ncase = \"nowhere.toml\"\n", "sweep.case: no case file"},
       {head + "analysis = \"couple\"\n", ""},  // Duplicate key: the TOML parser's line.
-      {"[sweep]\n" + Case() + "analysis = \"couple\"\n", "not available in sweeps yet"},
+      {"[sweep]\n" + Case() + "analysis = \"couple\"\n[analysis]\nmodel = \"rans\"\n", "analysis.model: \"rans\" is not one of"},
+      {"[sweep]\n" + Case() + "analysis = \"couple\"\n[analysis]\naero = \"theodorsen\"\n", "analysis.aero: unknown key"},
       {head + "[[factor]]\nkey = \"structure.plunge_damping\"\ndistribution = \"gauss\"\n",
        "factor[1].distribution: \"gauss\" is not one of"},
       {head + "[[factor]]\nkey = \"structure.plunge_damping\"\ndistribution = \"normal\"\nmean = 1.0\nstd = -1.0\n",

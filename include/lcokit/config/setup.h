@@ -12,6 +12,7 @@
 #include "lcokit/cfd/solver.h"
 #include "lcokit/cfd/time_mean.h"
 #include "lcokit/config/case.h"
+#include "lcokit/march/coupled_run.h"
 #include "lcokit/core/flow_scales.h"
 #include "lcokit/coupling/partitioned.h"
 
@@ -53,6 +54,18 @@ cfd::ForcedRunOptions ForcedRunOptionsOf(const Case& c, std::shared_ptr<const cf
 // The coupling's options (coupling.*) with the physical step dt (s).
 coupling::CouplingOptions CouplingOptionsOf(const Case& c, double dt_seconds);
 
+
+// The physical step of a coupled run (s): coupling.time_step, or coupling.steps_per_cycle per
+// period of the highest in-vacuo mode.
+double CoupledTimeStepOf(const Case& c);
+// A coupled run of the case as lco couple makes it: that step, the steps over simulation.t_end,
+// the coupling options and the release (h0, alpha0 at rest). InputError naming
+// FILE:coupling.time_step if the step count is outside [1, 1e7]. The caller adds the checkpoint,
+// fingerprint and callbacks.
+march::CoupledRunOptions CoupledRunOptionsOf(const Case& c);
+// The override a coupled run's flow model makes: aero.model for quasi-steady, theodorsen and
+// rom:FILE, cfd.model for sa, sst, ke, laminar and euler; InputError at `origin` otherwise.
+Override CoupledModelOverride(const std::string& model, const std::string& origin);
 
 // What lco couple calls its flow module ("RANS sa", "Euler", ...).
 std::string CfdFlowLabel(const std::string& model);

@@ -9,6 +9,8 @@
 //  simulate: march::Simulate of the case's release: verdict (text), lco (1 for an LCO, 0 for a
 //    decaying response, null when unsettled), the LCO measurement (as summary.json names it;
 //    null unless an LCO), pitch_peak_rad and plunge_peak_m (the largest excursions of the record).
+//  couple: march::RunCoupled of the case's release with the flow model (lco couple's run, without
+//    its checkpoints: a killed sweep recomputes the points in flight): the outputs of simulate.
 // A point whose case is invalid is skipped (the case's one-line error); one whose analysis fails
 // (the study's failure, a lost branch, a failed or diverging integration) is failed with the
 // reason. Never throws for either.

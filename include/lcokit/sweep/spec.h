@@ -3,7 +3,7 @@
 //
 //   [sweep]
 //   case = "models/nata.toml"      # relative to the spec's folder, else to the working folder
-//   analysis = "branch"            # branch | simulate
+//   analysis = "branch"            # branch | simulate | couple
 //   samples = 200                  # Monte Carlo samples per grid point (0 or absent: grid only)
 //   seed = 1
 //   design = "lhs"                 # random | lhs (Latin hypercube) | sobol (default lhs)
@@ -11,7 +11,8 @@
 //   from = 10.0                    # (branch: from, to, aero, structure, damping, harmonics,
 //   to = 24.0                      #  samples, seeds, seed-alpha0, seed-h0, seed-t-end,
 //   aero = "quasi-steady"          #  envelope-points; simulate: velocity, aero, structure,
-//                                  #  damping, integrator, h0, alpha0, t-end; both: set = [...])
+//                                  #  damping, integrator, h0, alpha0, t-end; couple: velocity,
+//                                  #  model, structure, damping, h0, alpha0, t-end; all: set = [...])
 //   [[factor]]                     # a grid factor: values = [...], or from/to/step, or
 //   key = "structure.friction_moment"   # from/to/count
 //   values = [0.0, 2.0, 4.0]
@@ -49,7 +50,7 @@
 
 namespace lcokit::sweep {
 
-enum class Analysis { kBranch, kSimulate };
+enum class Analysis { kBranch, kSimulate, kCouple };
 std::string ToString(Analysis a);
 enum class Design { kRandom, kLatinHypercube, kSobol };
 std::string ToString(Design d);
@@ -83,6 +84,7 @@ struct SweepSpec {
   std::vector<config::Override> overrides;  // From [analysis] (aero, set, ...), before the factors.
   hb::BifurcationStudyOptions branch;       // branch: from, to and the study's options.
   int envelope_points = 29;                 // branch: velocities of the amplitude envelope.
+  std::string couple_model = "sa";          // couple: the flow model (lco couple --model).
   int samples = 0;
   std::uint64_t seed = 1;
   Design design = Design::kLatinHypercube;
