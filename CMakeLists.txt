@@ -42,7 +42,8 @@ target_compile_options(lcokit_warnings INTERFACE -Wall -Wextra)
 #   march, coupling, cfd -> config (the case file and the Options it gives)
 #   config, march -> rom (training datasets, excitation design, importers, campaigns, ROMs)
 #   config, hb -> sweep (batch sweeps: spec, sampling, the SQLite store, threads and MPI)
-#   config, hb, fit, rom, sweep -> io (output folders, result files, plots, reports) -> cli.
+#   config, hb, march -> spot (spot checks: coupled runs started on predicted cycles)
+#   config, hb, fit, rom, sweep, spot -> io (output folders, result files, plots, reports) -> cli.
 function(lcokit_module name)
   cmake_parse_arguments(M "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${name}/*.cc)
@@ -76,7 +77,8 @@ if(MPI_CXX_FOUND)
   target_link_libraries(lcokit_sweep PRIVATE MPI::MPI_CXX)
   target_compile_definitions(lcokit_sweep PRIVATE LCOKIT_HAVE_MPI=1)
 endif()
-lcokit_module(io DEPS lcokit::config lcokit::hb lcokit::fit lcokit::rom lcokit::sweep
+lcokit_module(spot DEPS lcokit::config lcokit::hb lcokit::march nlohmann_json::nlohmann_json)
+lcokit_module(io DEPS lcokit::config lcokit::hb lcokit::fit lcokit::rom lcokit::sweep lcokit::spot
   nlohmann_json::nlohmann_json)
 lcokit_module(cli DEPS lcokit::io PRIVATE_DEPS CLI11::CLI11)
 

@@ -47,7 +47,7 @@ int CommandBranch(const BranchFlags& f) {
     return 1;
   }
 
-  const io::BifurcationLabels labels{f.parameter, f.study.from, f.study.to};
+  const io::BifurcationLabels labels{f.parameter, f.study.from, f.study.to, f.study};
   io::WriteBifurcation(out, c, labels, s);
   io::ReportBifurcation(std::cout, c, labels, s);
   std::cout << "  results in " << f.out << "/\n";

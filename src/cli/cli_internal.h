@@ -41,9 +41,7 @@ config::Case LoadCfdCase(const std::string& path, const std::vector<std::string>
                          const std::optional<double>& velocity, const std::string& model,
                          const std::string& what);
 
-// What fixes the result of a run from a case: the value of every key, after the overrides
-// (core/checkpoint_file.h adds lcokit's version). Commands add their own flags.
-checkpoint::Fingerprint CaseFingerprint(const config::Case& c);
+using config::CaseFingerprint;  // What fixes the result of a run from a case (config/case.h).
 
 // Text the user gives: "-4,0,4", "-4:16:2" (from:to:step, inclusive) or a mix "-4:4:2,6,8".
 std::vector<double> ParseAlphaList(const std::string& text);
@@ -71,5 +69,6 @@ void AddTrainRunCommand(CLI::App* train, int* exit_code);     // train_run.cc
 void AddTrainImportCommand(CLI::App* train, int* exit_code);  // train_import.cc
 void AddRomCommands(CLI::App& app, int* exit_code);      // rom.cc (lco rom fit, validate, info)
 void AddSweepCommand(CLI::App& app, int* exit_code);     // sweep.cc (lco sweep, export, status)
+void AddSpotCheckCommand(CLI::App& app, int* exit_code); // spot_check.cc
 
 }  // namespace lcokit::cli

@@ -73,12 +73,6 @@ config::Case LoadCfdCase(const std::string& path, const std::vector<std::string>
   return c;
 }
 
-checkpoint::Fingerprint CaseFingerprint(const config::Case& c) {
-  checkpoint::Fingerprint f;
-  for (const auto& [key, value] : config::ResolvedValues(c)) f.Add(key, value);
-  return f;
-}
-
 std::vector<double> ParseAlphaList(const std::string& text) {
   std::vector<double> out;
   std::stringstream ss(text);

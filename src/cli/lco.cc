@@ -71,6 +71,7 @@ int Main(int argc, char** argv) {
   AddTrainCommands(app, &exit_code);
   AddRomCommands(app, &exit_code);
   AddSweepCommand(app, &exit_code);
+  AddSpotCheckCommand(app, &exit_code);
   CheckCommandName(app, argc, argv);
   try {
     app.parse(argc, argv);

@@ -1025,4 +1025,10 @@ structure::NataStructure MakeStructure(const Case& c) {
 
 march::IntegratorOptions IntegratorOptionsOf(const Case& c) { return c.simulation.integrator; }
 
+checkpoint::Fingerprint CaseFingerprint(const Case& c) {
+  checkpoint::Fingerprint f;
+  for (const auto& [key, value] : ResolvedValues(c)) f.Add(key, value);
+  return f;
+}
+
 }  // namespace lcokit::config

@@ -400,4 +400,30 @@ CoupledStepRecord PartitionedCoupling::Advance() {
   return rec;
 }
 
+CoupledStepRecord PartitionedCoupling::AdvancePrescribed(const InterfaceMotion& m) {
+  CoupledStepRecord rec;
+  rec.step = structure_.step() + 1;
+  rec.time = options_.dt * rec.step;
+  flow_->BeginStep(m);
+  const FlowSolveRecord f = flow_->Solve(m);
+  rec.inner_iterations = f.inner_iterations;
+  rec.inner_converged = f.inner_converged;
+  rec.flow_seconds = f.flow_seconds;
+  rec.grid_seconds = f.grid_seconds;
+  rec.subiterations = 1;
+  rec.flow = f;
+  if (f.diverged) {
+    rec.diverged = true;
+    rec.message = fmt::format("diverged at step {} (t = {:.6g} s): the flow: {}", rec.step, rec.time, f.message);
+    return rec;
+  }
+  rec.converged = true;  // Nothing to converge: the motion is given.
+  rec.structure.y = Eigen::Vector4d(m.h, m.alpha, m.hdot, m.alphadot);
+  rec.structure.qddot = Eigen::Vector2d(m.hddot, m.alphaddot);
+  rec.structure.converged = true;
+  structure_.Accept(rec.structure, f.loads);
+  flow_->EndStep();
+  return rec;
+}
+
 }  // namespace lcokit::coupling

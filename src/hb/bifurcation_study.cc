@@ -20,21 +20,6 @@ double Seconds(Clock::time_point a) {
   return std::chrono::duration<double>(Clock::now() - a).count();
 }
 
-BranchOptions BranchOptionsOf(const BifurcationStudyOptions& o) {
-  BranchOptions bo;
-  bo.lambda_min = o.from;
-  bo.lambda_max = o.to;
-  bo.harmonics = o.harmonics;
-  bo.time_samples = o.time_samples;
-  bo.phase_state = 1;
-  bo.max_amplitude = o.max_amplitude;
-  const double range = o.to - o.from;
-  bo.continuation.initial_step = 0.01 * range;
-  bo.continuation.max_step = 0.04 * range;
-  bo.continuation.min_step = 1e-7 * range;
-  bo.continuation.max_points = 2000;
-  return bo;
-}
 
 // Whether the marched LCO (pitch amplitude `pitch` at `lambda`) lies on a branch found already.
 bool OnBranch(const std::vector<CycleBranch>& branches, double lambda, double pitch) {
@@ -131,6 +116,22 @@ void BifurcationStudyOptions::Validate() const {
   if (seeds < 0 || seeds > 1000) throw InputError("--seeds", fmt::format("{} is not in 0..1000", seeds));
   if (!(seed_t_end > 0.0) || !std::isfinite(seed_t_end))
     throw InputError("--seed-t-end", fmt::format("{} s must be positive", seed_t_end));
+}
+
+BranchOptions BranchOptionsOf(const BifurcationStudyOptions& o) {
+  BranchOptions bo;
+  bo.lambda_min = o.from;
+  bo.lambda_max = o.to;
+  bo.harmonics = o.harmonics;
+  bo.time_samples = o.time_samples;
+  bo.phase_state = 1;
+  bo.max_amplitude = o.max_amplitude;
+  const double range = o.to - o.from;
+  bo.continuation.initial_step = 0.01 * range;
+  bo.continuation.max_step = 0.04 * range;
+  bo.continuation.min_step = 1e-7 * range;
+  bo.continuation.max_points = 2000;
+  return bo;
 }
 
 bool BifurcationSummary::equilibrium_stable_everywhere() const {

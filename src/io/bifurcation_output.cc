@@ -139,6 +139,8 @@ void WriteBifurcation(const OutputFolder& out, const config::Case& c, const Bifu
            {"cycle_points", n},
            {"points_outside_envelope", n_outside}};
   }
+  nlohmann::json case_values = nlohmann::json::object();
+  for (const auto& [key, value] : config::ResolvedValues(c)) case_values[key] = value;
   WriteJson(out / "branch.json",
             {{"parameter", l.parameter},
              {"range", {l.from, l.to}},
@@ -157,6 +159,15 @@ void WriteBifurcation(const OutputFolder& out, const config::Case& c, const Bifu
              {"seeds", s.seed_log},
              {"branches", jbranches},
              {"marching_checks", jchecks},
+             {"study", {{"harmonics", l.study.harmonics},
+                        {"samples", l.study.time_samples},
+                        {"check_marching", l.study.check_marching},
+                        {"seeds", l.study.seeds},
+                        {"seed_h0", l.study.seed_h0},
+                        {"seed_alpha0", l.study.seed_alpha0},
+                        {"seed_t_end", l.study.seed_t_end},
+                        {"max_amplitude", l.study.max_amplitude}}},
+             {"case_values", case_values},
              {"solver", {{"all_branches_complete", s.complete},
                          {"seconds_equilibria", s.seconds_equilibria},
                          {"seconds_cycles", s.seconds_cycles},

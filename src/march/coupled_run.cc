@@ -112,8 +112,12 @@ CoupledRunSummary RunCoupled(const structure::NataStructure& structure,
   bool diverged = false;
   std::string divergence;
   const auto wall_start = std::chrono::steady_clock::now();
-  for (int n = run.step() + 1; n <= o.steps; ++n) {
-    const coupling::CoupledStepRecord r = run.Advance();
+  // A run that had ended early (stop_when) and is resumed from its last checkpoint has finished.
+  const bool stopped_before = o.resume && o.stop_when && run.step() > o.prescribed_steps && o.stop_when(history);
+  if (stopped_before) out.already_finished = true;
+  for (int n = run.step() + 1; !stopped_before && n <= o.steps; ++n) {
+    const bool prescribed = n <= o.prescribed_steps && o.prescribed;
+    const coupling::CoupledStepRecord r = prescribed ? run.AdvancePrescribed(o.prescribed(n * dt)) : run.Advance();
     out.flow_seconds += r.flow_seconds;
     out.grid_seconds += r.grid_seconds;
     out.structure_seconds += r.structure_seconds;
@@ -133,6 +137,7 @@ CoupledRunSummary RunCoupled(const structure::NataStructure& structure,
       schedule.Saved();
     }
     if (n == o.stop_after) std::_Exit(3);  // As a kill would: no flushing, no final files.
+    if (o.stop_when && n > o.prescribed_steps && o.stop_when(history)) break;
   }
   out.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

@@ -36,8 +36,7 @@ std::string RecordName(const std::string& design, double velocity, const std::st
 
 // What fixes a record's result, for its checkpoint.
 checkpoint::Fingerprint FingerprintOf(const CampaignRecord& r, double duration) {
-  checkpoint::Fingerprint f;
-  for (const auto& [key, value] : config::ResolvedValues(r.c)) f.Add(key, value);
+  checkpoint::Fingerprint f = config::CaseFingerprint(r.c);
   f.Add("model", r.model).Add("time_step", r.time_step).Add("duration", duration);
   const ExcitationOptions& e = r.excitation;
   f.Add("signal", ToString(e.signal)).Add("dof", ToString(e.dof)).Add("k_min", e.k_min);

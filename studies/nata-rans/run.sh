@@ -7,7 +7,8 @@
 # Usage: studies/nata-rans/run.sh [--jobs N] [--t-end S] [NAME ...]
 #   NAME: u12 u14 u16 u18 u20 qs18 theo18 linear18 coulomb18 none18 euler18 (the paper's
 #   release), big12 big14 big16 big17 big18 big20 big22 big26 bigqs18 bigeuler18 (released at
-#   0.2 rad), near16.25 near16.5 (released at 0.2 rad too) (default: all but big22 big26 near*)
+#   0.2 rad), near16.25 near16.5 (released at 0.2 rad too), half18 (big18 at half the step)
+#   (default: all but big22 big26 near* half18)
 # Each run writes studies/nata-rans/out/NAME/ (history.csv, coupling.csv, summary.json, plots) and
 # is skipped if its summary exists; a run killed half way resumes from its checkpoint.
 # Then studies/nata-rans/tables.py prints the tables of RESULTS.md.
@@ -49,6 +50,8 @@ args_of() {
     # decays at both with RANS as with the ROM, which does so up to 17 m/s: inside the basin of
     # the equilibrium, it tells nothing of the fold.)
     near16.25|near16.5) echo "--velocity ${1#near} --model sa --h0 0 --alpha0 0.2" ;;
+    # The RANS-coupled runs' own time-step error (issue "identified ROM"): big18 at half the step.
+    half18) echo "--velocity 18 --model sa --h0 0 --alpha0 0.2 --set coupling.steps_per_cycle=200" ;;
     bigqs18) echo "--velocity 18 --model quasi-steady --h0 0 --alpha0 0.2" ;;
     bigeuler18) echo "--velocity 18 --model euler --h0 0 --alpha0 0.2" ;;
     *) echo "unknown run $1" >&2; exit 2 ;;

@@ -12,6 +12,8 @@
 // the value.
 #pragma once
 
+#include "lcokit/core/checkpoint_file.h"
+
 #include <Eigen/Dense>
 #include <filesystem>
 #include <map>
@@ -175,6 +177,9 @@ std::string SuggestKey(const std::string& key);
 // back to the same double): what
 // determines a run's result, for the fingerprint of its checkpoints.
 std::vector<std::pair<std::string, std::string>> ResolvedValues(const Case& c);
+// The fingerprint of a run from the case (core/checkpoint_file.h): every ResolvedValues entry.
+// Commands and studies add their own settings.
+checkpoint::Fingerprint CaseFingerprint(const Case& c);
 // The value of one key as `lco info` shows it (8 significant digits), or empty if unknown.
 std::string ValueText(const Case& c, const std::string& key);
 

@@ -163,6 +163,11 @@ class PartitionedCoupling {
   FlowSolveRecord Initialise(const Eigen::Vector4d& y0);
   // One physical step, strongly coupled.
   CoupledStepRecord Advance();
+  // One physical step on a prescribed motion `m` at t_{n+1}: the flow follows it (one solve, no
+  // sub-iterations), and the structure is set to it (its levels then hold the prescribed states
+  // and the flow's loads, so that Advance continues from there: the release from a known cycle
+  // of a spot check, after the flow has been brought onto it).
+  CoupledStepRecord AdvancePrescribed(const InterfaceMotion& m);
 
   double time() const { return options_.dt * structure_.step(); }
   int step() const { return structure_.step(); }

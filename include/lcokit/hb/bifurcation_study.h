@@ -95,4 +95,7 @@ struct BifurcationSummary {
 BifurcationSummary RunBifurcationStudy(const coupling::AeroelasticFamily& family,
                                        const BifurcationStudyOptions& options);
 
+// The continuation options the study follows its branches with (over [from, to]).
+BranchOptions BranchOptionsOf(const BifurcationStudyOptions& options);
+
 }  // namespace lcokit::hb

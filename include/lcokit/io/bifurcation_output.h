@@ -22,6 +22,9 @@ namespace lcokit::io {
 struct BifurcationLabels {
   std::string parameter;  // The continuation parameter's case key.
   double from = 0.0, to = 0.0;
+  // The study's options, written to branch.json ("study") with the case's every value
+  // ("case_values"), so that the study can be run again as it was (spot checks).
+  hb::BifurcationStudyOptions study;
 };
 
 void WriteBifurcation(const OutputFolder& out, const config::Case& c, const BifurcationLabels& l,

@@ -45,6 +45,15 @@ struct CoupledRunOptions {
   // At each checkpoint, before it is written: the record so far (e.g. to rewrite the files).
   std::function<void(const History& history, const CouplingLog& log)> on_checkpoint;
   int stop_after = 0;  // Testing: std::_Exit(3) after this step, as a kill would.
+  // A lead-in (spot checks): for the first `prescribed_steps` steps the section follows
+  // `prescribed(t)` (h, alpha, their rates and accelerations at t) and the flow is advanced with
+  // it; then the structure is released from where the motion left it. y0 should be
+  // prescribed(0) at rest in the settled flow: the release state of the flow's initial solve.
+  std::function<coupling::InterfaceMotion(double t)> prescribed;
+  int prescribed_steps = 0;
+  // Ends the run early (after the step it is called for) when it returns true: given the record
+  // so far (e.g. a spot check whose cycle has settled). The analysis then covers what was run.
+  std::function<bool(const History& history)> stop_when;
 };
 
 struct CoupledRunSummary {
