@@ -56,6 +56,12 @@ class SweepTest : public ::testing::Test {
   fs::path tmp_;
 };
 
+SweepOptions Jobs(int n) {
+  SweepOptions o;
+  o.jobs = n;
+  return o;
+}
+
 // The rows' results (not their timings), for comparing two runs.
 std::vector<std::string> Results(const SweepStore& store) {
   std::vector<std::string> out;
@@ -270,11 +276,11 @@ TEST_F(SweepTest, ThreadsGiveTheSameStoreAsOneJobAndResumeComputesOnlyWhatIsMiss
   fs::create_directories(tmp_ / "two");
   fs::create_directories(tmp_ / "resumed");
   SweepStore one = SweepStore::OpenForSpec(tmp_ / "one", spec);
-  const SweepRunSummary s1 = RunSweep(spec, one, {.jobs = 1});
+  const SweepRunSummary s1 = RunSweep(spec, one, Jobs(1));
   EXPECT_EQ(s1.computed, 6);
   EXPECT_EQ(s1.done, 6);
   SweepStore two = SweepStore::OpenForSpec(tmp_ / "two", spec);
-  RunSweep(spec, two, {.jobs = 2});
+  RunSweep(spec, two, Jobs(2));
   EXPECT_EQ(Results(one), Results(two));
   // A store that holds some points (as a killed sweep leaves it): only the others are computed.
   {
@@ -284,7 +290,7 @@ TEST_F(SweepTest, ThreadsGiveTheSameStoreAsOneJobAndResumeComputesOnlyWhatIsMiss
   }
   SweepStore resumed = SweepStore::OpenForSpec(tmp_ / "resumed", spec);
   EXPECT_EQ(resumed.Missing(), (std::vector<std::int64_t>{0, 2, 3, 5}));
-  const SweepRunSummary s3 = RunSweep(spec, resumed, {.jobs = 2});
+  const SweepRunSummary s3 = RunSweep(spec, resumed, Jobs(2));
   EXPECT_EQ(s3.already, 2);
   EXPECT_EQ(s3.computed, 4);
   EXPECT_EQ(Results(resumed), Results(one));
@@ -322,7 +328,7 @@ TEST_F(SweepTest, FailedAndInvalidPointsAreRecordedNotFatal) {
   const SweepSpec spec = ReadSweepSpec(path);
   fs::create_directories(tmp_ / "out");
   SweepStore store = SweepStore::OpenForSpec(tmp_ / "out", spec);
-  const SweepRunSummary s = RunSweep(spec, store, {.jobs = 2});
+  const SweepRunSummary s = RunSweep(spec, store, Jobs(2));
   EXPECT_EQ(s.done, 1);
   EXPECT_EQ(s.failed, 1);
   EXPECT_EQ(s.skipped, 2);
