@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "cli_internal.h"
@@ -10,13 +11,14 @@
 #include "lcokit/io/coupled_output.h"
 #include "lcokit/io/progress.h"
 #include "lcokit/io/spot_output.h"
+#include "lcokit/rom/training_run.h"
 #include "lcokit/spot/spot_check.h"
 
 namespace lcokit::cli {
 namespace {
 
 struct SpotFlags {
-  std::string branch, points, at, out;
+  std::string branch, points, at, out, add_to_training;
   spot::SpotCheckOptions options;
   bool no_plots = false;
 };
@@ -38,6 +40,8 @@ int CommandSpotCheck(const SpotFlags& f) {
   const spot::BranchRun branch = spot::LoadBranch(f.branch);
   const std::vector<spot::CheckPoint> points = spot::PickPoints(branch, o);
   const io::OutputFolder out = io::OutputFolder::Prepare(f.out, io::CommandLine());
+  std::optional<io::OutputFolder> training;
+  if (!f.add_to_training.empty()) training.emplace(io::OutputFolder::Prepare(f.add_to_training, io::CommandLine(), "--add-to-training"));
   std::cerr << fmt::format("lco spot-check: {} checks of {} with the {} flow\n", points.size(), f.branch, o.model);
   io::Progress progress(fmt::format("spot-check {} points", points.size()));
   o.progress = progress.Callback();
@@ -49,6 +53,13 @@ int CommandSpotCheck(const SpotFlags& f) {
     const io::CoupledLabels labels{o.model, flow, config::CouplingOptionsOf(c, dt).tolerance, dt};
     io::WriteCoupled(dir, c, labels, s);
     if (plots) io::PlotCoupled(dir, c, labels, s);
+    if (!f.add_to_training.empty() && !s.initial_diverged && s.result.history.size() > 1) {
+      const nlohmann::json signal = {{"type", "spot check"}, {"branch", f.branch}, {"check", p.name},
+                                     {"lead_in_cycles", o.lead_in_cycles}, {"velocity_m_s", p.velocity}};
+      const rom::Dataset d = rom::CoupledRunDataset(c, o.model, s, signal);
+      const std::string name = fmt::format("spot-{}_U{:g}_{}", p.name, p.velocity, d.manifest.flow_model);
+      rom::WriteDataset(std::filesystem::path(f.add_to_training) / name, d.manifest, d.record);
+    }
   };
   const std::vector<spot::CheckResult> results = spot::RunSpotChecks(branch, points, o);
   progress.Done();
@@ -83,6 +94,8 @@ void AddSpotCheckCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--tolerance-frequency", o.tolerance_frequency, "Pass: frequency within this (relative, default 0.01)");
   cmd->add_option("--jobs", o.jobs, "Checks run at the same time (default 1)");
   cmd->add_flag("--resume", o.resume, "Keep the checks with a result in --out, continue those with a checkpoint");
+  cmd->add_option("--add-to-training", f->add_to_training,
+                  "Write each check's record (motion and loads) as a training dataset in this folder");
   cmd->add_flag("--no-plots", f->no_plots, "Skip the PNG plots");
   cmd->add_option("--stop-after-step", o.stop_after, "Testing: stop abruptly after step N of a check, as if killed")
       ->group("");  // Hidden.

@@ -47,21 +47,29 @@ class DrivenAeroStates final : public OdeSystem {
   double velocity_;
 };
 
-DatasetManifest ManifestOf(const config::Case& c, const TrainingRunOptions& o) {
+// The hash of a grid's node coordinates (a dataset's grid_hash).
+std::string GridHash(const cfd::StructuredGrid& grid) {
+  std::string xy;
+  for (int j = 0; j <= grid.nj(); ++j)
+    for (int i = 0; i <= grid.ni(); ++i) xy += fmt::format("{:.12g},{:.12g};", grid.x(i, j), grid.y(i, j));
+  return fmt::format("{:016x}", checkpoint::Checksum(xy));
+}
+
+DatasetManifest ManifestOf(const config::Case& c, const std::string& model, double dt, const nlohmann::json& signal) {
   DatasetManifest m;
   m.source = "lcokit";
   m.lcokit_version = Version();
-  m.flow_model = o.model;
+  m.flow_model = model;
   m.velocity = c.flow.velocity;
   m.density = c.flow.density;
   m.kinematic_viscosity = c.flow.kinematic_viscosity;
   m.reynolds = config::FlowScalesOf(c).reynolds();
   m.semichord = c.structure.semichord;
   m.elastic_axis = c.structure.elastic_axis;
-  m.time_step = o.dt;
-  m.signal = o.signal;
+  m.time_step = dt;
+  m.signal = signal;
   m.conventions = LcokitConventions();
-  if (!IsAnalyticModel(o.model)) {
+  if (!IsAnalyticModel(model)) {
     m.grid_ni = c.cfd.grid.ni;
     m.grid_nj = c.cfd.grid.nj;
     m.grid_airfoil_cells = c.cfd.grid.airfoil_cells;
@@ -88,7 +96,7 @@ TrainingRunSummary RunAnalytic(const config::Case& base, const TrainingRunOption
   const FlowScales scales = config::FlowScalesOf(c);
   const double q_span = scales.dynamic_pressure() * scales.chord() * c.structure.span;
   TrainingRunSummary out;
-  out.manifest = ManifestOf(c, o);
+  out.manifest = ManifestOf(c, o.model, o.dt, o.signal);
   const int n = model->num_states();
   std::vector<Eigen::VectorXd> states;
   if (n > 0) {
@@ -140,13 +148,8 @@ TrainingRunSummary RunRans(const config::Case& c, const TrainingRunOptions& o, i
   const cfd::StructuredGrid grid = config::GenerateChordGrid(c, config::MakeCfdSetup(c));
   const cfd::ForcedRunSummary s = cfd::RunForcedMotion(grid, f);
   TrainingRunSummary out;
-  out.manifest = ManifestOf(c, o);
-  {
-    std::string xy;
-    for (int j = 0; j <= grid.nj(); ++j)
-      for (int i = 0; i <= grid.ni(); ++i) xy += fmt::format("{:.12g},{:.12g};", grid.x(i, j), grid.y(i, j));
-    out.manifest.grid_hash = fmt::format("{:016x}", checkpoint::Checksum(xy));
-  }
+  out.manifest = ManifestOf(c, o.model, o.dt, o.signal);
+  out.manifest.grid_hash = GridHash(grid);
   if (s.status != cfd::ForcedRunSummary::Status::kComplete) {
     out.status = TrainingRunSummary::Status::kDiverged;
     out.message = s.message;
@@ -208,6 +211,39 @@ TrainingRunSummary RunTrainingRecord(const config::Case& c, const TrainingRunOpt
   out.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   out.manifest.wall_seconds = out.seconds;
   return out;
+}
+
+Dataset CoupledRunDataset(const config::Case& c, const std::string& model, const march::CoupledRunSummary& s,
+                          const nlohmann::json& signal) {
+  const march::History& h = s.result.history;
+  Dataset d;
+  const double dt = h.size() > 1 ? h.t[1] - h.t[0] : 0.0;
+  const bool analytic = IsAnalyticModel(model) || model.rfind("rom:", 0) == 0;
+  d.manifest = ManifestOf(c, analytic ? (IsAnalyticModel(model) ? model : "rom") : model, dt, signal);
+  if (!analytic) d.manifest.grid_hash = GridHash(config::GenerateChordGrid(c, config::MakeCfdSetup(c)));
+  d.manifest.wall_seconds = s.wall_seconds;
+  d.manifest.notes.push_back("a coupled run (the structure free, the loads of each step's accepted flow solve)");
+  const FlowScales scales = config::FlowScalesOf(c);
+  const double q_span = scales.dynamic_pressure() * scales.chord() * c.structure.span;
+  const double u = c.flow.velocity, b = c.structure.semichord;
+  DatasetRecord& r = d.record;
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    r.t.push_back(h.t[i]);
+    r.s.push_back(u * h.t[i] / b);
+    r.h.push_back(h.h[i]);
+    r.alpha.push_back(h.alpha[i]);
+    r.hdot.push_back(h.hdot[i]);
+    r.alphadot.push_back(h.alphadot[i]);
+    r.hddot.push_back(h.hddot[i]);
+    r.alphaddot.push_back(h.alphaddot[i]);
+    r.lift.push_back(h.lift[i]);
+    r.moment.push_back(h.moment[i]);
+    r.cl.push_back(h.lift[i] / q_span);
+    r.cm.push_back(h.moment[i] / (q_span * scales.chord()));
+    // The drag of step i (log entry i - 1); at the start the first step's.
+    r.cd.push_back(s.log.size() == 0 ? 0.0 : s.log.cd[i == 0 ? 0 : std::min(i - 1, s.log.size() - 1)]);
+  }
+  return d;
 }
 
 }  // namespace lcokit::rom

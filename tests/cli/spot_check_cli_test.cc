@@ -26,13 +26,19 @@ TEST_F(SpotCheckCli, AKilledCheckResumedEndsAsAnUninterruptedOne) {
   const std::vector<std::string> args = {"spot-check", branch.string(), "--at", "18,20", "--model", "theodorsen",
                                          "--no-plots"};
   std::vector<std::string> whole = args;
-  whole.insert(whole.end(), {"--out", (tmp_ / "whole").string()});
+  whole.insert(whole.end(), {"--add-to-training", (tmp_ / "training").string(), "--out", (tmp_ / "whole").string()});
   const Result w = Run(whole);
   ASSERT_EQ(w.code, 0) << w.err << w.out;
   EXPECT_PRED2(Contains, w.out, "2 of 2 checks agree with the prediction");
   for (const char* f : {"spot_checks.json", "spot_checks.csv", "at-18/history.csv", "at-18/summary.json",
                         "at-20/check.json"})
     EXPECT_TRUE(fs::exists(tmp_ / "whole" / f)) << f;
+  // Each check's record as a training dataset (the format lco rom fit reads).
+  const nlohmann::json m =
+      nlohmann::json::parse(ReadFile(tmp_ / "training" / "spot-at-18_U18_theodorsen" / "dataset.json"));
+  EXPECT_EQ(m["flow_model"], "theodorsen");
+  EXPECT_EQ(m["velocity_m_s"], 18.0);
+  EXPECT_GT(Lines(ReadFile(tmp_ / "training" / "spot-at-20_U20_theodorsen" / "loads.csv")).size(), 500u);
 
   std::vector<std::string> killed = args;
   killed.insert(killed.end(), {"--stop-after-step", "400", "--out", (tmp_ / "killed").string()});

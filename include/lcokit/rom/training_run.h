@@ -17,6 +17,7 @@
 #include "lcokit/cfd/prescribed_motion.h"
 #include "lcokit/config/case.h"
 #include "lcokit/core/checkpoint_file.h"
+#include "lcokit/march/coupled_run.h"
 #include "lcokit/rom/dataset.h"
 
 namespace lcokit::rom {
@@ -53,5 +54,12 @@ struct TrainingRunSummary {
 };
 
 TrainingRunSummary RunTrainingRecord(const config::Case& c, const TrainingRunOptions& options);
+
+// A coupled run's record (lco spot-check --add-to-training) as a dataset: the motion and loads of
+// every step (the structure free; the loads of each step's accepted flow solve; cl and cm from
+// them, cd from the coupling log), the manifest of `model` (lco couple's --model). For a fit
+// with the evidence that contradicted a model.
+Dataset CoupledRunDataset(const config::Case& c, const std::string& model, const march::CoupledRunSummary& s,
+                          const nlohmann::json& signal);
 
 }  // namespace lcokit::rom
