@@ -18,6 +18,9 @@ struct BranchFlags {
   std::string parameter = "flow.velocity";
   hb::BifurcationStudyOptions study;
   MarchFlags march;  // --aero, --structure, --damping, --set, --no-plots.
+  // --spot-check POINTS [--spot-at U,...] [--spot-model M]: lco spot-check on this folder, into
+  // OUT/spot-check.
+  std::string spot_points, spot_at, spot_model = "sa";
 };
 
 int CommandBranch(const BranchFlags& f) {
@@ -34,6 +37,20 @@ int CommandBranch(const BranchFlags& f) {
                                                       overrides, f.parameter, f.study.from);
     cases->CaseAt(f.study.to);  // The case must be valid at both ends of the range.
     family = std::move(cases);
+  }
+  SpotFlags spot;  // The spot checks asked for, checked before the branch is computed.
+  if (!f.spot_points.empty() || !f.spot_at.empty()) {
+    spot.branch = f.out;
+    spot.points = f.spot_points;
+    spot.at = f.spot_at;
+    spot.options.model = f.spot_model;
+    spot.no_plots = f.march.no_plots;
+    spot.out = (std::filesystem::path(f.out) / "spot-check").string();
+    if (f.parameter != "flow.velocity") throw InputError("--spot-check", "spot checks need a branch in flow.velocity");
+    spot::SpotCheckOptions o = spot.options;
+    o.points = {};
+    o.at = {0.0};  // Validate the flags; the points are checked on the branch.
+    o.Validate();
   }
   const io::OutputFolder out = io::OutputFolder::Prepare(f.out, io::CommandLine());
   PrintWarnings(c);
@@ -53,7 +70,8 @@ int CommandBranch(const BranchFlags& f) {
   std::cout << "  results in " << f.out << "/\n";
   PrintRomEnvelopeNote(io::RomEnvelopeNote(c, f.parameter, s));
   if (!f.march.no_plots) io::PlotBifurcation(out, c, labels, s);
-  return 0;
+  if (spot.branch.empty()) return 0;
+  return SpotCheck(spot);
 }
 
 }  // namespace
@@ -82,6 +100,9 @@ void AddBranchCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--damping", m.damping, "Damping variant (simulation.damping)");
   cmd->add_option("--set", m.set, "Override any case key: KEY=VALUE (repeatable)");
   cmd->add_flag("--no-plots", m.no_plots, "Skip the PNG plots");
+  cmd->add_option("--spot-check", f->spot_points, "Then lco spot-check these points (fold, max-amplitude, ends) into OUT/spot-check");
+  cmd->add_option("--spot-at", f->spot_at, "Then lco spot-check at these velocities (m/s)");
+  cmd->add_option("--spot-model", f->spot_model, "The spot checks' flow (lco couple's --model; default sa)");
   cmd->add_option("--out", f->out, "Output folder")->required();
   cmd->callback([f, exit_code]() { *exit_code = CommandBranch(*f); });
 }

@@ -11,6 +11,7 @@
 #include "lcokit/config/case.h"
 #include "lcokit/core/checkpoint_file.h"
 #include "lcokit/core/error.h"
+#include "lcokit/spot/spot_check.h"
 
 namespace lcokit::cli {
 
@@ -49,6 +50,14 @@ std::vector<double> ParseAlphaList(const std::string& text);
 std::vector<double> VelocityList(double from, double to, double step);
 // The whole contents of a file (InputError naming it if it cannot be read).
 std::string ReadTextFile(const std::string& path);
+
+// lco spot-check's flags and the command (lco branch --spot-check calls it on its own folder).
+struct SpotFlags {
+  std::string branch, points, at, out, add_to_training;
+  spot::SpotCheckOptions options;
+  bool no_plots = false;
+};
+int SpotCheck(const SpotFlags& f);
 
 // Commands register themselves: the callback set on the subcommand runs it (CLI11 calls it after
 // parsing), returning the exit code through *exit_code.

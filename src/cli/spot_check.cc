@@ -17,12 +17,6 @@
 namespace lcokit::cli {
 namespace {
 
-struct SpotFlags {
-  std::string branch, points, at, out, add_to_training;
-  spot::SpotCheckOptions options;
-  bool no_plots = false;
-};
-
 std::vector<std::string> Words(const std::string& text) {
   std::vector<std::string> out;
   std::stringstream ss(text);
@@ -74,6 +68,8 @@ int CommandSpotCheck(const SpotFlags& f) {
 }
 
 }  // namespace
+
+int SpotCheck(const SpotFlags& f) { return CommandSpotCheck(f); }
 
 void AddSpotCheckCommand(CLI::App& app, int* exit_code) {
   auto f = std::make_shared<SpotFlags>();
