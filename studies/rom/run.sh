@@ -16,6 +16,7 @@ cd "$root"  # Relative paths, so that the nonlinear fit is byte for byte models/
 out=studies/rom/out
 mkdir -p "$out/lco"
 case=models/nata.toml
+training="${TRAINING:-training/nata-sa}"  # TRAINING=training/nata-sa-2ms: the campaign at half the step
 
 # 1. Ground truth.
 [ -f "$out/jones/campaign.json" ] || $lco train run studies/rom/jones/plan.toml --out "$out/jones"
@@ -26,10 +27,10 @@ $lco rom info "$out/jones-fit/model.rom.json" --k 0.04:0.45:0.01 --json >"$out/j
 # 2. The SA ROMs (fits exit 1 when held-out records fail the pass marks: kept and reported).
 for s in linear nonlinear; do
   rm -rf "$out/$s"
-  $lco rom fit training/nata-sa --structure $s --out "$out/$s" >"$out/$s.log" 2>&1 || true
+  $lco rom fit "$training" --structure $s --out "$out/$s" >"$out/$s.log" 2>&1 || true
 done
 rm -rf "$out/floor"
-$lco rom fit training/nata-sa/records/both-multisine_U18_sa --order 2 --out "$out/floor" \
+$lco rom fit "$training/records/both-multisine_U18_sa" --order 2 --out "$out/floor" \
   >"$out/floor.log" 2>&1 || true
 cmp -s "$out/nonlinear/model.rom.json" models/nata-sa.rom.json ||
   echo "note: models/nata-sa.rom.json differs from this run's nonlinear fit (dates, paths or a change)"
