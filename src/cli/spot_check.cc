@@ -80,6 +80,7 @@ void AddSpotCheckCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("branch", f->branch, "The --out folder of lco branch (branch.json)")->required();
   cmd->add_option("--points", f->points, "fold, max-amplitude, ends (comma-separated)");
   cmd->add_option("--at", f->at, "Velocities on the stable branch, m/s: 17,18 or 16:20:1");
+  cmd->add_option("--at-amplitude", o.at_amplitude, "With --at: the cycle there of about this pitch amplitude (rad), not the largest stable one");
   cmd->add_option("--model", o.model, "Flow: sa | sst | ke | laminar | euler | quasi-steady | theodorsen | rom:FILE (default sa)");
   cmd->add_option("--cycles", o.max_cycles, "At most this many cycles after the release (default 16)");
   cmd->add_option("--min-cycles", o.min_cycles, "At least this many cycles after the release (default 5)");

@@ -321,6 +321,8 @@ void SpotCheckOptions::Validate() const {
     throw InputError("--cycles", fmt::format("{} is not in [{}, 1000]", max_cycles, std::max(4, min_cycles)));
   if (!(tolerance_amplitude > 0.0)) throw InputError("--tolerance-amplitude", fmt::format("{} must be > 0", tolerance_amplitude));
   if (!(tolerance_frequency > 0.0)) throw InputError("--tolerance-frequency", fmt::format("{} must be > 0", tolerance_frequency));
+  if (at_amplitude < 0.0 || !std::isfinite(at_amplitude))
+    throw InputError("--at-amplitude", fmt::format("{} rad must be >= 0", at_amplitude));
   if (jobs < 1 || jobs > 64) throw InputError("--jobs", fmt::format("{} is not in [1, 64]", jobs));
   config::CoupledModelOverride(model, "--model");
 }
@@ -409,25 +411,38 @@ std::vector<CheckPoint> PickPoints(const BranchRun& b, const SpotCheckOptions& o
     p.predicted_frequency_hz = pt.omega / (2.0 * M_PI);
     out.push_back(p);
   };
-  // The stable cycle at u with the largest pitch amplitude: its branch and segment.
-  auto stable_at = [&](double u, const std::string& name, const std::string& label) -> bool {
+  // The stable cycle at u with the largest pitch amplitude (or, with `amplitude` > 0, the cycle
+  // whose pitch amplitude is nearest it, which must be stable): its branch and segment.
+  auto stable_at = [&](double u, const std::string& name, const std::string& label, double amplitude_asked = 0.0) -> bool {
     const hb::CycleBranch* best = nullptr;
     const hb::CyclePoint* near = nullptr;
-    double best_amplitude = -1.0;
+    double best_score = -HUGE_VAL;
+    bool best_stable = true;
     for (const auto& br : b.summary.branches) {
       for (std::size_t i = 0; i + 1 < br.points.size(); ++i) {
         const auto &p0 = br.points[i], &p1 = br.points[i + 1];
-        if (!p0.floquet.stable || !p1.floquet.stable) continue;
+        const bool stable = p0.floquet.stable && p1.floquet.stable;
+        if (!stable && amplitude_asked <= 0.0) continue;
         if (u < std::min(p0.lambda, p1.lambda) || u > std::max(p0.lambda, p1.lambda)) continue;
-        const double amplitude = std::max(p0.amplitude[kPitch], p1.amplitude[kPitch]);
-        if (amplitude > best_amplitude) {
-          best_amplitude = amplitude;
+        const double w = p1.lambda != p0.lambda ? (u - p0.lambda) / (p1.lambda - p0.lambda) : 0.0;
+        const double amplitude = (1 - w) * p0.amplitude[kPitch] + w * p1.amplitude[kPitch];
+        const double score = amplitude_asked > 0.0 ? -std::abs(amplitude - amplitude_asked) : amplitude;
+        if (score > best_score) {
+          best_score = score;
           best = &br;
+          best_stable = stable;
           near = std::abs(p0.lambda - u) <= std::abs(p1.lambda - u) ? &p0 : &p1;
         }
       }
     }
     if (best == nullptr) return false;
+    if (!best_stable)
+      throw InputError("--at-amplitude",
+                       fmt::format("the cycle of pitch amplitude {:.4f} rad at {:g} m/s is unstable: marching cannot "
+                                   "confirm an unstable cycle (it repels every start, to the stable cycle or to rest); "
+                                   "what checks it instead is the decay below the fold (--points fold) and the stable "
+                                   "cycle at {:g} m/s (without --at-amplitude)",
+                                   near->amplitude[kPitch], u, u));
     std::string failure;
     CheckPoint p;
     p.name = name;
@@ -497,7 +512,7 @@ std::vector<CheckPoint> PickPoints(const BranchRun& b, const SpotCheckOptions& o
   for (double u : o.at) {
     if (!(u >= b.study.from && u <= b.study.to))
       throw InputError("--at", fmt::format("{:g} m/s is outside the branch's range [{:g}, {:g}]", u, b.study.from, b.study.to));
-    if (!stable_at(u, fmt::format("at-{:g}", u), fmt::format("at {:g} m/s", u))) {
+    if (!stable_at(u, fmt::format("at-{:g}", u), fmt::format("at {:g} m/s", u), o.at_amplitude)) {
       bool unstable = false;
       for (const auto& br : b.summary.branches)
         for (std::size_t i = 0; i + 1 < br.points.size(); ++i)

@@ -61,6 +61,10 @@ TEST_F(SpotCheckCli, BadInputIsOneLineAndExit2) {
                       (tmp_ / "b").string()}),
                  {"--at", "outside the branch's range"}, tmp_ / "b");
   ExpectRejected(Run({"spot-check", branch.string(), "--out", (tmp_ / "c").string()}), {"no point asked"}, tmp_ / "c");
+  // The unstable inner cycle at 18 m/s asked for: said why it cannot be checked, and what does.
+  ExpectRejected(Run({"spot-check", branch.string(), "--at", "18", "--at-amplitude", "0.08", "--model", "theodorsen",
+                      "--out", (tmp_ / "d").string()}),
+                 {"is unstable: marching cannot confirm an unstable cycle", "--points fold"}, tmp_ / "d");
 }
 
 }  // namespace

@@ -114,6 +114,15 @@ TEST_F(SpotCheck, BadRequestsAreOneLineErrors) {
   EXPECT_NE(complaint([&] { PickPoints(branch, o); }).find("outside the branch's range [10, 24]"), std::string::npos);
   o.at = {12.0};
   EXPECT_NE(complaint([&] { PickPoints(branch, o); }).find("12 m/s has no cycle on the branch"), std::string::npos);
+  // At 18 m/s the unstable inner cycle (0.09 rad) is the one nearest 0.08 rad.
+  o.at = {18.0};
+  o.at_amplitude = 0.08;
+  const std::string unstable = complaint([&] { PickPoints(branch, o); });
+  EXPECT_NE(unstable.find("--at-amplitude: the cycle of pitch amplitude 0.0"), std::string::npos) << unstable;
+  EXPECT_NE(unstable.find("is unstable: marching cannot confirm an unstable cycle"), std::string::npos) << unstable;
+  o.at_amplitude = 0.13;  // The stable one.
+  EXPECT_EQ(PickPoints(branch, o).size(), 1u);
+  o.at_amplitude = 0.0;
   o.at = {};
   o.points = {"flutter"};
   EXPECT_NE(complaint([&] { PickPoints(branch, o); }).find("--points: \"flutter\""), std::string::npos);

@@ -90,6 +90,9 @@ struct CheckPoint {
 struct SpotCheckOptions {
   std::vector<std::string> points;  // fold, max-amplitude, ends.
   std::vector<double> at;           // Velocities (m/s) on the stable branch.
+  // With `at`: the cycle there whose pitch amplitude is nearest this (rad) instead of the largest
+  // stable one; 0: not used. An unstable one is an InputError: marching cannot confirm it.
+  double at_amplitude = 0.0;
   double fold_offset = 0.5;         // m/s, the hysteresis pair of a fold.
   std::string model = "sa";         // lco couple's --model.
   double lead_in_cycles = 2.0;
