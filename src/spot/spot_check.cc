@@ -354,6 +354,8 @@ BranchRun LoadBranch(const std::filesystem::path& dir) {
   const nlohmann::json& values = j.at("case_values");
   for (const auto& [key, value] : values.items()) {
     if (base.count(key) && base[key] == value.get<std::string>()) continue;
+    // Derived entries (a ROM file's checksum) are not keys: they are checked below.
+    if (key.size() > 14 && key.compare(key.size() - 14, 14, ".file_checksum") == 0) continue;
     b.overrides.emplace_back(key + "=" + value.get<std::string>(), file.string() + ":case_values " + key);
   }
   b.c = config::ParseCase(b.case_text, b.case_source, b.overrides);

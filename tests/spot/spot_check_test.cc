@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include "lcokit/config/case.h"
 #include "lcokit/core/error.h"
@@ -95,6 +96,33 @@ TEST_F(SpotCheck, AStartOnTheFoldsCycleDecaysBelowTheFoldAndTheCheckSaysSo) {
   wrong.name = "wrong";
   const std::vector<CheckResult> w = RunSpotChecks(branch, {wrong}, o);
   EXPECT_EQ(w[0].status, "fail") << w[0].message;
+}
+
+TEST_F(SpotCheck, ABranchWithARomIsReadAgainAndItsFileChecked) {
+  const fs::path rom = *tmp_ / "copy.rom.json";
+  fs::copy_file("models/nata-sa.rom.json", rom, fs::copy_options::overwrite_existing);
+  const config::Case c = config::LoadCase("models/nata.toml", {config::Override("aero.model=rom:" + rom.string(), "test")});
+  hb::BifurcationStudyOptions study;
+  study.from = 14.0;
+  study.to = 20.0;
+  study.seeds = 1;
+  const coupling::VelocityFamily family(config::MakeSystem(c));
+  const hb::BifurcationSummary s = hb::RunBifurcationStudy(family, study);
+  {
+    const io::OutputFolder out = io::OutputFolder::Prepare(*tmp_ / "rom-branch", "test");
+    io::WriteBifurcation(out, c, {"flow.velocity", 14.0, 20.0, study}, s);
+  }
+  const BranchRun b = LoadBranch(*tmp_ / "rom-branch");
+  EXPECT_TRUE(b.c.aero.uses_rom());
+  ASSERT_EQ(b.summary.branches.size(), s.branches.size());
+  // The ROM file changed since the branch: refused, naming its checksum.
+  std::ofstream(rom, std::ios::app) << " ";
+  try {
+    LoadBranch(*tmp_ / "rom-branch");
+    ADD_FAILURE() << "a changed ROM file was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("file_checksum"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(SpotCheck, BadRequestsAreOneLineErrors) {
