@@ -13,7 +13,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 lco="${LCO:-$root/build/bin/lco}"
 cd "$root"  # Relative paths, so that the nonlinear fit is byte for byte models/nata-sa.rom.json.
-out=studies/rom/out
+out="${OUT:-studies/rom/out}"  # OUT=studies/rom/out-2ms with TRAINING=training/nata-sa-2ms
 mkdir -p "$out/lco"
 case=models/nata.toml
 training="${TRAINING:-training/nata-sa}"  # TRAINING=training/nata-sa-2ms: the campaign at half the step
@@ -54,4 +54,4 @@ done
 rm -rf "$out/coupled-theodorsen18"
 OMP_NUM_THREADS=1 $lco couple "$case" --model theodorsen --velocity 18 --alpha0 0.2 --h0 0 --t-end 20 \
   --no-plots --out "$out/coupled-theodorsen18" >"$out/coupled-theodorsen18.log" 2>&1
-python3 "$here/tables.py"
+OUT="$out" python3 "$here/tables.py"

@@ -7,7 +7,7 @@ import math
 import os
 
 here = os.path.dirname(os.path.abspath(__file__))
-out = os.path.join(here, "out")
+out = os.environ.get("OUT", os.path.join(here, "out"))  # run.sh passes OUT
 
 
 def load(path):
