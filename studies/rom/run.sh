@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The identified aerodynamic ROM of the NATA section (issue "identified nonlinear aerodynamic ROM").
 #   1. ground truth: Jones-Wagner records (CVODE) fitted, frequency response and fold checked;
-#   2. the SA ROMs from the shipped campaign training/nata-sa: linear, nonlinear (the shipped
+#   2. the SA ROMs from the shipped campaign training/nata-sa-2ms: linear, nonlinear (the shipped
 #      models/nata-sa.rom.json) and the "floor" (order 2 on the single 18 m/s both-multisine);
 #   3. their LCOs by time marching (lco simulate) at the velocities of the RANS-coupled runs,
 #      the coupled scheme's own time-step error (lco couple with the analytic Jones-Wagner flow
@@ -13,10 +13,10 @@ here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 lco="${LCO:-$root/build/bin/lco}"
 cd "$root"  # Relative paths, so that the nonlinear fit is byte for byte models/nata-sa.rom.json.
-out="${OUT:-studies/rom/out}"  # OUT=studies/rom/out-2ms with TRAINING=training/nata-sa-2ms
+out="${OUT:-studies/rom/out}"  # OUT=studies/rom/out-4ms with TRAINING=training/nata-sa
 mkdir -p "$out/lco"
 case=models/nata.toml
-training="${TRAINING:-training/nata-sa}"  # TRAINING=training/nata-sa-2ms: the campaign at half the step
+training="${TRAINING:-training/nata-sa-2ms}"  # TRAINING=training/nata-sa: the first campaign (4.06 ms)
 
 # 1. Ground truth.
 [ -f "$out/jones/campaign.json" ] || $lco train run studies/rom/jones/plan.toml --out "$out/jones"
