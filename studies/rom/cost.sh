@@ -5,10 +5,10 @@
 #   - the ROM bifurcation diagram over 10-24 m/s (lco branch: both branches, folds, Floquet
 #     multipliers and the marched seeds; no marching checks, which lco branch's default adds and
 #     the demo runs), best of 3, without and with its plots;
-#   - the nonlinear fit of the shipped ROM (lco rom fit training/nata-sa);
+#   - the nonlinear fit of the shipped ROM (lco rom fit training/nata-sa-2ms);
 #   - a RANS-coupled run's first second at 18 m/s from alpha0 = 0.2 rad (246 steps of the LCO
 #     transient), scaled to the 2952 steps of a 12 s LCO run (the runs of studies/nata-rans);
-# and reads the training campaign's cost from training/nata-sa/campaign.json.
+# and reads the training campaign's cost from training/nata-sa-2ms/campaign.json.
 # Usage: studies/rom/cost.sh   (about 3 minutes; one flow-solver thread, as the studies' runs)
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -32,7 +32,7 @@ diagram() {  # best wall time of 3 runs of lco branch with the given extra flags
 best=$(diagram --no-plots)
 plotted=$(diagram)
 t0=$(now)
-$lco rom fit "$root/training/nata-sa" --structure nonlinear --no-plots --out "$tmp/fit" >/dev/null 2>&1 || true
+$lco rom fit "$root/training/nata-sa-2ms" --structure nonlinear --no-plots --out "$tmp/fit" >/dev/null 2>&1 || true
 fit=$(awk -v a="$t0" -v b="$(now)" 'BEGIN{print b-a}')
 t0=$(now)
 OMP_NUM_THREADS=1 $lco couple "$root/models/nata.toml" --model sa --velocity 18 --alpha0 0.2 --h0 0 --t-end 1 \
@@ -40,7 +40,7 @@ OMP_NUM_THREADS=1 $lco couple "$root/models/nata.toml" --model sa --velocity 18 
 couple=$(awk -v a="$t0" -v b="$(now)" 'BEGIN{print b-a}')
 steps=$(python3 -c "import json;print(json.load(open('$tmp/couple/summary.json')).get('steps', 246))" 2>/dev/null || echo 246)
 campaign=$(python3 -c "
-import json;c=json.load(open('$root/training/nata-sa/campaign.json'))
+import json;c=json.load(open('$root/training/nata-sa-2ms/campaign.json'))
 print(c['record_seconds_total'])")
 python3 - "$best" "$fit" "$couple" "$steps" "$campaign" "$plotted" <<'PY'
 import sys
