@@ -27,29 +27,9 @@ void WriteSpotChecks(const OutputFolder& out, const spot::BranchRun& branch, con
   for (const spot::CheckResult& r : results) {
     const spot::CheckPoint& p = r.point;
     failing += r.status == "pass" ? 0 : 1;
-    checks.push_back({{"name", p.name},
-                      {"label", p.label},
-                      {"kind", KindText(p.kind)},
-                      {"velocity_m_s", p.velocity},
-                      {"status", r.status},
-                      {"message", r.message},
-                      {"predicted", {{"pitch_amplitude_rad", p.predicted_pitch},
-                                     {"plunge_amplitude_m", p.predicted_plunge},
-                                     {"frequency_hz", p.predicted_frequency_hz}}},
-                      {"measured", {{"verdict", r.verdict},
-                                    {"pitch_amplitude_rad", JsonNumber(r.pitch)},
-                                    {"plunge_amplitude_m", JsonNumber(r.plunge)},
-                                    {"frequency_hz", JsonNumber(r.frequency_hz)},
-                                    {"growth_per_cycle", JsonNumber(r.growth_per_cycle)},
-                                    {"pitch_spread_rad", JsonNumber(r.pitch_spread)},
-                                    {"cycles_after_release", r.cycles_after_release}}},
-                      {"relative_error", p.kind == spot::CheckKind::kPersist
-                                             ? nlohmann::json{{"pitch", JsonNumber(r.pitch_error)},
-                                                              {"plunge", JsonNumber(r.plunge_error)},
-                                                              {"frequency", JsonNumber(r.frequency_error)}}
-                                             : nlohmann::json(nullptr)},
-                      {"cost", {{"seconds", r.seconds}, {"steps", r.steps}, {"lead_in_steps", r.lead_in_steps},
-                                {"from_resume", r.from_resume}}}});
+    nlohmann::json check = spot::CheckResultJson(r);
+    check["from_resume"] = r.from_resume;
+    checks.push_back(check);
     std::string message = r.message;
     for (char& ch : message)
       if (ch == ',' || ch == '"' || ch == '\n') ch = ' ';

@@ -91,30 +91,6 @@ march::History Tail(const march::History& h, std::size_t from) {
   return t;
 }
 
-nlohmann::json ResultJson(const CheckResult& r) {
-  const CheckPoint& p = r.point;
-  return {{"name", p.name},
-          {"label", p.label},
-          {"kind", p.kind == CheckKind::kPersist ? "persist" : "decay"},
-          {"velocity_m_s", p.velocity},
-          {"predicted", {{"pitch_amplitude_rad", p.predicted_pitch},
-                         {"plunge_amplitude_m", p.predicted_plunge},
-                         {"frequency_hz", p.predicted_frequency_hz}}},
-          {"status", r.status},
-          {"message", r.message},
-          {"verdict", r.verdict},
-          {"measured", {{"pitch_amplitude_rad", r.pitch},
-                        {"plunge_amplitude_m", r.plunge},
-                        {"frequency_hz", r.frequency_hz},
-                        {"growth_per_cycle", r.growth_per_cycle},
-                        {"pitch_spread_rad", r.pitch_spread},
-                        {"cycles_after_release", r.cycles_after_release}}},
-          {"relative_error", {{"pitch", r.pitch_error}, {"plunge", r.plunge_error}, {"frequency", r.frequency_error}}},
-          {"seconds", r.seconds},
-          {"steps", r.steps},
-          {"lead_in_steps", r.lead_in_steps}};
-}
-
 CheckResult ResultOf(const CheckPoint& p, const nlohmann::json& j) {
   CheckResult r;
   r.point = p;
@@ -268,11 +244,35 @@ CheckResult RunCheck(const BranchRun& branch, const CheckPoint& p, const SpotChe
     r.status = "failed";
     r.message = e.what();
   }
-  WriteFileAtomically(result_file, ResultJson(r).dump(2) + "\n");
+  WriteFileAtomically(result_file, CheckResultJson(r).dump(2) + "\n");
   return r;
 }
 
 }  // namespace
+
+nlohmann::json CheckResultJson(const CheckResult& r) {
+  const CheckPoint& p = r.point;
+  return {{"name", p.name},
+          {"label", p.label},
+          {"kind", p.kind == CheckKind::kPersist ? "persist" : "decay"},
+          {"velocity_m_s", p.velocity},
+          {"predicted", {{"pitch_amplitude_rad", p.predicted_pitch},
+                         {"plunge_amplitude_m", p.predicted_plunge},
+                         {"frequency_hz", p.predicted_frequency_hz}}},
+          {"status", r.status},
+          {"message", r.message},
+          {"verdict", r.verdict},
+          {"measured", {{"pitch_amplitude_rad", r.pitch},
+                        {"plunge_amplitude_m", r.plunge},
+                        {"frequency_hz", r.frequency_hz},
+                        {"growth_per_cycle", r.growth_per_cycle},
+                        {"pitch_spread_rad", r.pitch_spread},
+                        {"cycles_after_release", r.cycles_after_release}}},
+          {"relative_error", {{"pitch", r.pitch_error}, {"plunge", r.plunge_error}, {"frequency", r.frequency_error}}},
+          {"seconds", r.seconds},
+          {"steps", r.steps},
+          {"lead_in_steps", r.lead_in_steps}};
+}
 
 Cycle::Cycle(const Eigen::MatrixXd& samples, double omega, int harmonics) : omega_(omega) {
   const int m = static_cast<int>(samples.cols());

@@ -2,7 +2,7 @@
 # Spot checks of the NATA bifurcation diagrams with the RANS-coupled solver (SA on the seed grid)
 # (studies/spot-check/RESULTS.md): the branches of the Jones-Wagner model, of the SA ROM and of
 # the quasi-steady model, 10-24 m/s, then RANS-coupled runs started on their predicted cycles.
-# Usage: studies/spot-check/run.sh [NAME ...]   NAME: rom18 rom-fold rom-top jw18 jw-top qs-fold (default all)
+# Usage: studies/spot-check/run.sh [NAME ...]   NAME: rom18 rom-fold rom-top jw18 jw-fold jw-top qs-fold (default all)
 # One flow-solver thread per check (OMP_NUM_THREADS=1); each check writes out/NAME/.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -12,7 +12,7 @@ lco="${LCO:-$root/build/bin/lco}"
 out="$here/out"
 mkdir -p "$out"
 names=("$@")
-[ ${#names[@]} -eq 0 ] && names=(rom18 jw18 rom-fold qs-fold rom-top jw-top)
+[ ${#names[@]} -eq 0 ] && names=(rom18 jw18 rom-fold qs-fold rom-top jw-top jw-fold)
 branch() {  # branch NAME AERO
   [ -f "$out/branch-$1/branch.json" ] || "$lco" branch models/nata.toml --from 10 --to 24 --aero "$2" --no-plots \
     --out "$out/branch-$1" >"$out/branch-$1.out" 2>&1
@@ -28,6 +28,7 @@ for name in "${names[@]}"; do
     qs-fold) args=("$out/branch-qs" --points fold) ;;
     rom-top) args=("$out/branch-rom" --at 24) ;;
     jw-top) args=("$out/branch-jw" --at 24) ;;
+    jw-fold) args=("$out/branch-jw" --points fold) ;;
     *) echo "unknown check $name" >&2; exit 2 ;;
   esac
   resume=()

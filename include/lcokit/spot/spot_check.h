@@ -28,6 +28,7 @@
 #include <Eigen/Dense>
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -131,6 +132,11 @@ struct CheckResult {
   int steps = 0, lead_in_steps = 0;
   bool from_resume = false;  // Read from the check's result file (--resume).
 };
+
+// A check's result as its check.json holds it (and spot_checks.json lists it): name, label, kind,
+// velocity, predicted, status, message, verdict, measured, relative_error, seconds, steps,
+// lead_in_steps.
+nlohmann::json CheckResultJson(const CheckResult& r);
 
 // Runs every check (`jobs` at a time). Never throws for a check that fails; throws InputError only
 // for what the options' Validate and a check's checkpoint (resume) reject.
