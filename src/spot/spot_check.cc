@@ -68,7 +68,7 @@ Cycle CycleAt(const coupling::AeroelasticFamily& family, const hb::BifurcationSt
 std::vector<double> PitchPeaks(const march::History& h, std::size_t from) {
   std::vector<double> peaks;
   for (std::size_t i = std::max<std::size_t>(from, 1); i + 1 < h.alpha.size(); ++i) {
-    if (h.alpha[i] > h.alpha[i - 1] && h.alpha[i] >= h.alpha[i + 1]) peaks.push_back(h.alpha[i] - 0.0);
+    if (h.alpha[i] > h.alpha[i - 1] && h.alpha[i] >= h.alpha[i + 1]) peaks.push_back(h.alpha[i]);
   }
   return peaks;
 }
@@ -488,7 +488,6 @@ std::vector<CheckPoint> PickPoints(const BranchRun& b, const SpotCheckOptions& o
       }
       if (k == 0) throw InputError("--points fold", "the branch has no fold in its range");
     } else {
-      const hb::CycleBranch* best = nullptr;
       std::vector<std::pair<const hb::CycleBranch*, const hb::CyclePoint*>> stable;
       for (const auto& br : b.summary.branches)
         for (const auto& pt : br.points)
@@ -508,7 +507,6 @@ std::vector<CheckPoint> PickPoints(const BranchRun& b, const SpotCheckOptions& o
         add_point("end-low", fmt::format("lowest stable point ({:.3f} m/s)", lo->second->lambda), *lo->first, *lo->second);
         add_point("end-high", fmt::format("highest stable point ({:.3f} m/s)", hi->second->lambda), *hi->first, *hi->second);
       }
-      (void)best;
     }
   }
   for (double u : o.at) {

@@ -92,7 +92,12 @@ void Configure(SQLite::Database& db) {
 std::filesystem::path StorePath(const std::filesystem::path& dir) { return dir / "sweep.db"; }
 
 SweepStore::SweepStore(std::unique_ptr<SQLite::Database> db, StoreInfo info)
-    : db_(std::move(db)), info_(std::move(info)) {}
+    : db_(std::move(db)), info_(std::move(info)) {
+  const checkpoint::Fingerprint fp = checkpoint::Fingerprint::Parse(info_.fingerprint);
+  for (const auto& [name, value] : fp.entries()) {
+    if (name == "case") info_.case_hash = value;
+  }
+}
 SweepStore::SweepStore(SweepStore&&) noexcept = default;
 SweepStore::~SweepStore() = default;
 
@@ -186,11 +191,6 @@ std::int64_t SweepStore::Count() const {
 }
 
 void SweepStore::Insert(const PointRow& row, const std::string& worker) {
-  const checkpoint::Fingerprint fp = checkpoint::Fingerprint::Parse(info_.fingerprint);
-  std::string case_hash;
-  for (const auto& [name, value] : fp.entries()) {
-    if (name == "case") case_hash = value;
-  }
   try {
     SQLite::Transaction t(*db_);
     SQLite::Statement q(*db_,
@@ -205,7 +205,7 @@ void SweepStore::Insert(const PointRow& row, const std::string& worker) {
     q.bind(7, worker);
     q.bind(8, UtcNow());
     q.bind(9, std::string(Version()));
-    q.bind(10, case_hash);
+    q.bind(10, info_.case_hash);
     q.exec();
     t.commit();
   } catch (const SQLite::Exception& e) {

@@ -30,6 +30,7 @@ struct StoreInfo {
   std::vector<Requirement> requirements;
   std::int64_t total_points = 0;
   std::string fingerprint;  // checkpoint::Fingerprint::Serialise() of the spec.
+  std::string case_hash;    // Its "case" entry (the base case's checksum), written with each row.
   std::string spec_text;
 };
 
