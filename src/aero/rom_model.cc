@@ -28,7 +28,7 @@ std::vector<double> RomParameters::Pack() const {
   for (double l : lambda) v.push_back(std::log(l));
   for (const auto& ci : c)
     for (int r = 0; r < 2; ++r)
-      for (int j = 0; j < 3; ++j) v.push_back(ci(r, j));
+      for (int j = 0; j < kRomLagInputs; ++j) v.push_back(ci(r, j));
   for (int r = 0; r < 2; ++r)
     for (int j = 0; j < 3; ++j) v.push_back(d(r, j));
   if (structure == RomStructure::kNonlinear) {
@@ -44,9 +44,11 @@ std::vector<double> RomParameters::Pack() const {
 void RomParameters::Unpack(const std::vector<double>& v) {
   std::size_t k = 0;
   for (double& l : lambda) l = std::exp(v.at(k++));
-  for (auto& ci : c)
+  for (auto& ci : c) {
+    ci.setZero();
     for (int r = 0; r < 2; ++r)
-      for (int j = 0; j < 3; ++j) ci(r, j) = v.at(k++);
+      for (int j = 0; j < kRomLagInputs; ++j) ci(r, j) = v.at(k++);
+  }
   for (int r = 0; r < 2; ++r)
     for (int j = 0; j < 3; ++j) d(r, j) = v.at(k++);
   if (structure == RomStructure::kNonlinear) {
@@ -64,7 +66,7 @@ std::vector<std::string> RomParameters::PackedNames() const {
   for (int i = 0; i < order(); ++i) names.push_back(fmt::format("log lambda_{}", i + 1));
   for (int i = 0; i < order(); ++i)
     for (int r = 0; r < 2; ++r)
-      for (int j = 0; j < 3; ++j) names.push_back(fmt::format("c_{} {} <- {}", i + 1, kOut[r], kIn[j]));
+      for (int j = 0; j < kRomLagInputs; ++j) names.push_back(fmt::format("c_{} {} <- {}", i + 1, kOut[r], kIn[j]));
   for (int r = 0; r < 2; ++r)
     for (int j = 0; j < 3; ++j) names.push_back(fmt::format("d {} <- {}", kOut[r], kIn[j]));
   if (structure == RomStructure::kNonlinear) {
@@ -83,8 +85,10 @@ std::string RomParameters::Problem() const {
   for (std::size_t i = 0; i < lambda.size(); ++i)
     if (!(std::isfinite(lambda[i]) && lambda[i] > 0.0))
       return fmt::format("pole {} is {}: lag poles must be positive and finite", i + 1, lambda[i]);
-  for (const auto& ci : c)
+  for (const auto& ci : c) {
     if (!ci.allFinite()) return "a C matrix has a non-finite entry";
+    if (!ci.col(2).isZero(0.0)) return "a C matrix has a pitch-rate lag column (format 1's): ConvertFormat1";
+  }
   if (!d.allFinite()) return "the D matrix has a non-finite entry";
   if (structure == RomStructure::kNonlinear) {
     if (!(std::isfinite(lambda_phi) && lambda_phi > 0.0))
@@ -190,7 +194,7 @@ void WriteRom(const std::filesystem::path& path, const RomFile& rom) {
       {"time", "reduced time s = U t / b"},
       {"inputs", {"alpha (rad, about the elastic axis, nose up)", "hdot / U (h positive down)", "b alphadot / U"}},
       {"outputs", {"cl on q c", "cm about the elastic axis on q c^2"}},
-      {"linear", "d xi_ij/ds = lambda_i (u_j - xi_ij); y = D u + sum_i C_i xi_i"},
+      {"linear", "d xi_ij/ds = lambda_i (u_j - xi_ij), j = alpha, hdot/U; y = D u + sum_i C_i xi_i"},
       {"nonlinear", "d phi/ds = lambda_phi (w - phi), w = alpha + hdot/U + (1/2 - a) b alphadot/U; "
                     "y += sum_p P_p phi^p"},
       {"added_mass", "potential flow (Theodorsen's non-circulatory acceleration terms), not in C, D"}};
@@ -201,7 +205,7 @@ void WriteRom(const std::filesystem::path& path, const RomFile& rom) {
   lin["poles"] = p.lambda;
   lin["d"] = MatrixJson(p.d);
   lin["c"] = nlohmann::json::array();
-  for (const auto& ci : p.c) lin["c"].push_back(MatrixJson(ci));
+  for (const auto& ci : p.c) lin["c"].push_back(MatrixJson(ci.leftCols(kRomLagInputs)));
   j["linear"] = lin;
   if (p.structure == RomStructure::kNonlinear) {
     nlohmann::json nl;
@@ -253,8 +257,9 @@ RomFile ReadRom(const std::filesystem::path& path) {
     r.Fail("kind", "not a lcokit ROM file (kind \"lcokit-rom\")");
   RomFile rom;
   const double format = r.Number(j, "format", "format");
-  if (format != 1.0) r.Fail("format", fmt::format("{} is not a known format (1)", format));
-  rom.format = 1;
+  if (format != 1.0 && format != 2.0) r.Fail("format", fmt::format("{} is not a known format (1, 2)", format));
+  const bool format1 = format == 1.0;
+  rom.format = 2;
   rom.lcokit_version = string_of(j, "lcokit_version", "lcokit_version", "");
   const nlohmann::json& st = r.Get(j, "structure", "structure");
   if (!st.is_string()) r.Fail("structure", "must be \"linear\" or \"nonlinear\"");
@@ -276,9 +281,14 @@ RomFile ReadRom(const std::filesystem::path& path) {
   }
   p.d = r.Matrix(r.Get(lin, "d", "linear.d"), 2, 3, "linear.d");
   const nlohmann::json& cs = r.Get(lin, "c", "linear.c");
+  const int c_cols = format1 ? 3 : kRomLagInputs;
   if (!cs.is_array() || cs.size() != poles.size())
-    r.Fail("linear.c", fmt::format("must hold one 2 x 3 matrix per pole ({})", poles.size()));
-  for (std::size_t i = 0; i < cs.size(); ++i) p.c.push_back(r.Matrix(cs[i], 2, 3, fmt::format("linear.c[{}]", i)));
+    r.Fail("linear.c", fmt::format("must hold one 2 x {} matrix per pole ({})", c_cols, poles.size()));
+  for (std::size_t i = 0; i < cs.size(); ++i) {
+    Eigen::Matrix<double, 2, 3> ci = Eigen::Matrix<double, 2, 3>::Zero();
+    ci.leftCols(c_cols) = r.Matrix(cs[i], 2, c_cols, fmt::format("linear.c[{}]", i));
+    p.c.push_back(ci);
+  }
   p.cl_poly.assign(kRomPowers.size(), 0.0);
   p.cm_poly.assign(kRomPowers.size(), 0.0);
   p.cl_used.assign(kRomPowers.size(), false);
@@ -301,12 +311,16 @@ RomFile ReadRom(const std::filesystem::path& path) {
       }
     }
   }
+  const RomParameters as_read = p;
+  Eigen::MatrixXd jacobian;
+  if (format1) p = ConvertFormat1(as_read, &jacobian);
   const std::string problem = p.Problem();
   if (!problem.empty()) r.Fail("linear", problem);
   const nlohmann::json& par = r.Get(j, "parameters", "parameters");
   if (par.contains("covariance") && !par["covariance"].is_null()) {
-    const int n = static_cast<int>(p.Pack().size());
+    const int n = format1 ? static_cast<int>(jacobian.cols()) : static_cast<int>(p.Pack().size());
     rom.covariance = r.Matrix(par["covariance"], n, n, "parameters.covariance");
+    if (format1) rom.covariance = jacobian * rom.covariance * jacobian.transpose();
   }
   const nlohmann::json& env = r.Get(j, "envelope", "envelope");
   RomEnvelope& e = rom.envelope;
@@ -331,6 +345,44 @@ RomFile ReadRom(const std::filesystem::path& path) {
   rom.datasets = j.value("datasets", nlohmann::json::array());
   rom.metrics = j.value("metrics", nlohmann::json::object());
   return rom;
+}
+
+RomParameters ConvertFormat1(const RomParameters& old, Eigen::MatrixXd* jacobian) {
+  RomParameters p = old;
+  const int n = old.order();
+  for (int i = 0; i < n; ++i) {
+    const double l = old.lambda[i];
+    p.d.col(0) += l * old.c[i].col(2);
+    p.c[i].col(0) -= l * old.c[i].col(2);
+    p.c[i].col(2).setZero();
+  }
+  if (jacobian != nullptr) {
+    // Format 1's packing: log lambda (n), C (6 n: row-major 2 x 3 per pole), D (6), the rest.
+    const int rest = static_cast<int>(p.Pack().size()) - (n + 4 * n + 6);
+    const int n_old = n + 6 * n + 6 + rest, n_new = n + 4 * n + 6 + rest;
+    Eigen::MatrixXd& J = *jacobian;
+    J.setZero(n_new, n_old);
+    for (int i = 0; i < n; ++i) J(i, i) = 1.0;
+    auto c_old = [&](int i, int r, int j) { return n + 6 * i + 3 * r + j; };
+    auto c_new = [&](int i, int r, int j) { return n + 4 * i + 2 * r + j; };
+    const int d_old = n + 6 * n, d_new = n + 4 * n;
+    for (int r = 0; r < 2; ++r)
+      for (int j = 0; j < 3; ++j) J(d_new + 3 * r + j, d_old + 3 * r + j) = 1.0;
+    for (int i = 0; i < n; ++i) {
+      const double l = old.lambda[i];
+      for (int r = 0; r < 2; ++r) {
+        J(c_new(i, r, 0), c_old(i, r, 0)) = 1.0;
+        J(c_new(i, r, 1), c_old(i, r, 1)) = 1.0;
+        // C_i(r, 0) - lambda_i C_i(r, 2) and D(r, 0) + lambda_i C_i(r, 2); d lambda / d log lambda = lambda.
+        J(c_new(i, r, 0), c_old(i, r, 2)) = -l;
+        J(c_new(i, r, 0), i) = -l * old.c[i](r, 2);
+        J(d_new + 3 * r, c_old(i, r, 2)) = l;
+        J(d_new + 3 * r, i) = l * old.c[i](r, 2);
+      }
+    }
+    for (int q = 0; q < rest; ++q) J(d_new + 6 + q, d_old + 6 + q) = 1.0;
+  }
+  return p;
 }
 
 void AddedMassCoefficients(double hddot, double alphaddot, double velocity, double semichord,
@@ -434,12 +486,11 @@ RomAeroModel::RomAeroModel(RomFile rom, const SectionFlow& section, std::string 
 void RomAeroModel::SteadyStates(const Motion& m, double velocity, double* x) const {
   const double b = s_.semichord;
   for (int i = 0; i < p_.order(); ++i) {
-    x[3 * i] = m.alpha;
-    x[3 * i + 1] = m.hdot;
-    x[3 * i + 2] = b * m.alphadot;
+    x[kRomLagInputs * i] = m.alpha;
+    x[kRomLagInputs * i + 1] = m.hdot;
   }
   if (p_.structure == RomStructure::kNonlinear)
-    x[3 * p_.order()] =
+    x[kRomLagInputs * p_.order()] =
         velocity > 0.0 ? m.alpha + (m.hdot + (0.5 - s_.elastic_axis) * b * m.alphadot) / velocity : m.alpha;
 }
 

@@ -76,6 +76,7 @@ void AddTrainCommands(CLI::App& app, int* exit_code);    // train.cc (lco train 
 void AddTrainDesignCommand(CLI::App* train, int* exit_code);  // train_design.cc
 void AddTrainRunCommand(CLI::App* train, int* exit_code);     // train_run.cc
 void AddTrainImportCommand(CLI::App* train, int* exit_code);  // train_import.cc
+void AddTrainFromRunCommand(CLI::App* train, int* exit_code);  // train_from_run.cc
 void AddRomCommands(CLI::App& app, int* exit_code);      // rom.cc (lco rom fit, validate, info)
 void AddSweepCommand(CLI::App& app, int* exit_code);     // sweep.cc (lco sweep, export, status)
 void AddSpotCheckCommand(CLI::App& app, int* exit_code); // spot_check.cc

@@ -11,6 +11,7 @@ void AddTrainCommands(CLI::App& app, int* exit_code) {
   AddTrainDesignCommand(train, exit_code);
   AddTrainRunCommand(train, exit_code);
   AddTrainImportCommand(train, exit_code);
+  AddTrainFromRunCommand(train, exit_code);
 }
 
 }  // namespace lcokit::cli

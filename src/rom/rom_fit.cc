@@ -90,14 +90,16 @@ ReducedRecord Reduce(const Dataset& d) {
                             m.time_step, m.semichord, m.elastic_axis);
 }
 
-// The lag states of one pole over a record (N x 3) and the lagged downwash phi (N).
+constexpr int kLag = aero::kRomLagInputs;
+
+// The lag states of one pole over a record (N x kLag: alpha, h'/U) and the lagged downwash phi (N).
 Eigen::MatrixXd LagStates(double lambda, const ReducedRecord& r) {
   const auto s = aero::internal::MakeLagStep(lambda, r.ds);
-  Eigen::MatrixXd x(r.u.size(), 3);
+  Eigen::MatrixXd x(r.u.size(), kLag);
   Eigen::Vector3d xi = r.u.empty() ? Eigen::Vector3d::Zero() : r.u[0];
   for (std::size_t k = 0; k < r.u.size(); ++k) {
     if (k > 0) xi = s.e * xi + s.w00 * r.u[k - 1] + s.w10 * r.du[k - 1] + s.w01 * r.u[k] + s.w11 * r.du[k];
-    x.row(k) = xi.transpose();
+    x.row(k) = xi.head<kLag>().transpose();
   }
   return x;
 }
@@ -165,9 +167,11 @@ struct OutputError {
     std::vector<T> lambda(shape.order);
     for (int i = 0; i < shape.order; ++i) lambda[i] = exp(v[k++]);
     std::vector<Eigen::Matrix<T, 2, 3>> c(shape.order);
-    for (int i = 0; i < shape.order; ++i)
+    for (int i = 0; i < shape.order; ++i) {
+      c[i].setConstant(T(0.0));
       for (int row = 0; row < 2; ++row)
-        for (int j = 0; j < 3; ++j) c[i](row, j) = v[k++];
+        for (int j = 0; j < kLag; ++j) c[i](row, j) = v[k++];
+    }
     Eigen::Matrix<T, 2, 3> d;
     for (int row = 0; row < 2; ++row)
       for (int j = 0; j < 3; ++j) d(row, j) = v[k++];
@@ -207,7 +211,7 @@ Solved Refine(const Data& data, const Shape& shape, const RomParameters& start, 
               double tolerance, bool covariance) {
   std::vector<double> v = start.Pack();
   for (int i = 0; i < shape.order; ++i) v[i] = std::clamp(v[i], kLogLambdaMin + 1e-6, kLogLambdaMax - 1e-6);
-  const int lphi_index = 7 * shape.order + 6;  // After log lambda (n), C (6 n) and D (6).
+  const int lphi_index = (1 + 2 * kLag) * shape.order + 6;  // After log lambda (n), C (2 kLag n) and D (6).
   if (shape.structure == RomStructure::kNonlinear)
     v[lphi_index] = std::clamp(v[lphi_index], kLogLambdaMin + 1e-6, kLogLambdaMax - 1e-6);
   ceres::Problem problem;
@@ -325,16 +329,16 @@ RomParameters LinearStart(const Data& data, int order) {
   const int ng = static_cast<int>(grid.size());
   std::vector<Eigen::MatrixXd> phis;
   for (const ReducedRecord& r : data.train) {
-    Eigen::MatrixXd phi(r.u.size(), 3 + 3 * ng);
+    Eigen::MatrixXd phi(r.u.size(), 3 + kLag * ng);
     for (std::size_t k = 0; k < r.u.size(); ++k) phi.block<1, 3>(k, 0) = r.u[k].transpose();
-    for (int g = 0; g < ng; ++g) phi.middleCols(3 + 3 * g, 3) = LagStates(grid[g], r);
+    for (int g = 0; g < ng; ++g) phi.middleCols(3 + kLag * g, kLag) = LagStates(grid[g], r);
     phis.push_back(std::move(phi));
   }
   const Regression reg = Accumulate(phis, data.train);
   auto cost_of = [&](const std::vector<int>& set, Eigen::VectorXd* bcl, Eigen::VectorXd* bcm) {
     std::vector<int> cols = {0, 1, 2};
     for (int g : set)
-      for (int j = 0; j < 3; ++j) cols.push_back(3 + 3 * g + j);
+      for (int j = 0; j < kLag; ++j) cols.push_back(3 + kLag * g + j);
     return SolveSubset(reg, cols, cols, data.w_cl, data.w_cm, bcl, bcm);
   };
   std::vector<int> best;
@@ -383,22 +387,24 @@ RomParameters Projected(const Data& data, const Shape& shape, const std::vector<
   const bool nl = shape.structure == RomStructure::kNonlinear;
   std::vector<Eigen::MatrixXd> phis;
   for (const ReducedRecord& r : data.train) {
-    Eigen::MatrixXd phi(r.u.size(), 3 + 3 * order + (nl ? np : 0));
+    const int nlin = 3 + kLag * order;
+    Eigen::MatrixXd phi(r.u.size(), nlin + (nl ? np : 0));
     for (std::size_t k = 0; k < r.u.size(); ++k) phi.block<1, 3>(k, 0) = r.u[k].transpose();
-    for (int i = 0; i < order; ++i) phi.middleCols(3 + 3 * i, 3) = LagStates(lambda[i], r);
+    for (int i = 0; i < order; ++i) phi.middleCols(3 + kLag * i, kLag) = LagStates(lambda[i], r);
     if (nl) {
       const Eigen::VectorXd f = PhiSeries(lambda_phi, data.a, r);
-      for (int q = 0; q < np; ++q) phi.col(3 + 3 * order + q) = f.array().pow(aero::kRomPowers[q]).matrix();
+      for (int q = 0; q < np; ++q) phi.col(nlin + q) = f.array().pow(aero::kRomPowers[q]).matrix();
     }
     phis.push_back(std::move(phi));
   }
   const Regression reg = Accumulate(phis, data.train);
-  std::vector<int> lin_cols(3 + 3 * order);
+  const int nlin = 3 + kLag * order;
+  std::vector<int> lin_cols(nlin);
   std::iota(lin_cols.begin(), lin_cols.end(), 0);
   std::vector<int> cl_cols = lin_cols, cm_cols = lin_cols;
   for (int q = 0; nl && q < np; ++q) {
-    if (shape.cl_used[q]) cl_cols.push_back(3 + 3 * order + q);
-    if (shape.cm_used[q]) cm_cols.push_back(3 + 3 * order + q);
+    if (shape.cl_used[q]) cl_cols.push_back(nlin + q);
+    if (shape.cm_used[q]) cm_cols.push_back(nlin + q);
   }
   Eigen::VectorXd bcl, bcm;
   *cost = SolveSubset(reg, cl_cols, cm_cols, data.w_cl, data.w_cm, &bcl, &bcm);
@@ -407,8 +413,8 @@ RomParameters Projected(const Data& data, const Shape& shape, const std::vector<
   p.lambda_phi = nl ? lambda_phi : 1.0;
   for (int j = 0; j < 3; ++j) p.d(0, j) = bcl[j], p.d(1, j) = bcm[j];
   for (int i = 0; i < order; ++i)
-    for (int j = 0; j < 3; ++j) p.c[i](0, j) = bcl[3 + 3 * i + j], p.c[i](1, j) = bcm[3 + 3 * i + j];
-  for (int q = 0; nl && q < np; ++q) p.cl_poly[q] = bcl[3 + 3 * order + q], p.cm_poly[q] = bcm[3 + 3 * order + q];
+    for (int j = 0; j < kLag; ++j) p.c[i](0, j) = bcl[3 + kLag * i + j], p.c[i](1, j) = bcm[3 + kLag * i + j];
+  for (int q = 0; nl && q < np; ++q) p.cl_poly[q] = bcl[nlin + q], p.cm_poly[q] = bcm[nlin + q];
   return p;
 }
 
@@ -513,7 +519,10 @@ std::size_t Choose(const std::vector<RomCandidate>& cands, std::size_t from, boo
     if (score(cands[i]) < score(cands[best])) best = i;
   std::size_t chosen = best;
   for (std::size_t i = from; i < cands.size(); ++i)
-    if (score(cands[i]) <= 1.02 * score(cands[best]) && cands[i].parameters < cands[chosen].parameters) chosen = i;
+    // Within 2 % of the best, or within a thousandth of the pass marks (noise-free records: both
+    // at round-off, where the ratio means nothing).
+    if (score(cands[i]) <= 1.02 * score(cands[best]) + 1e-3 && cands[i].parameters < cands[chosen].parameters)
+      chosen = i;
   return chosen;
 }
 
@@ -563,7 +572,7 @@ void CheckFitInput(const std::vector<Dataset>& training, const std::vector<Datas
   const int hi = o.order > 0 ? o.order : o.max_order;
   const int np = static_cast<int>(aero::kRomPowers.size());
   // Parameters of the largest model tried.
-  const int most = 7 * hi + 6 + (o.structure == RomStructure::kNonlinear ? 1 + 2 * np : 0);
+  const int most = (1 + 2 * kLag) * hi + 6 + (o.structure == RomStructure::kNonlinear ? 1 + 2 * np : 0);
   if (samples < static_cast<std::size_t>(20 * most)) {
     throw InputError(training.size() == 1 ? training[0].dir.string() : "the training records",
                      fmt::format("{} samples are too few for a model of order {} ({} parameters): at least "

@@ -2,12 +2,15 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fstream>
 
 #include "lcokit/cfd/forced_run.h"
 #include "lcokit/config/setup.h"
 #include "lcokit/core/checkpoint_io.h"
+#include "lcokit/core/csv.h"
 #include "lcokit/core/error.h"
 #include "lcokit/core/ode_system.h"
 #include "lcokit/core/version.h"
@@ -243,6 +246,120 @@ Dataset CoupledRunDataset(const config::Case& c, const std::string& model, const
     // The drag of step i (log entry i - 1); at the start the first step's.
     r.cd.push_back(s.log.size() == 0 ? 0.0 : s.log.cd[i == 0 ? 0 : std::min(i - 1, s.log.size() - 1)]);
   }
+  return d;
+}
+
+namespace {
+
+nlohmann::json ReadRunSummary(const std::filesystem::path& run) {
+  const std::filesystem::path file = run / "summary.json";
+  std::ifstream in(file);
+  if (!in) throw InputError(run.string(), "has no summary.json: not the folder of a finished coupled run");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file.string(), std::string("not JSON: ") + e.what());
+  }
+}
+
+double SummaryNumber(const nlohmann::json& j, const std::string& file, const char* group, const char* key) {
+  const nlohmann::json* v = group == nullptr ? &j : (j.contains(group) ? &j[group] : nullptr);
+  const std::string name = group == nullptr ? key : fmt::format("{}.{}", group, key);
+  if (v == nullptr || !v->is_object() || !v->contains(key) || !(*v)[key].is_number())
+    throw InputError(file + ": " + name, "missing or not a number (a summary of lco couple?)");
+  const double x = (*v)[key].get<double>();
+  if (!std::isfinite(x)) throw InputError(file + ": " + name, "not finite");
+  return x;
+}
+
+// The columns of a CSV file by name, every row; InputError(FILE:ROW, ...) for a bad cell.
+std::vector<std::vector<double>> ReadColumns(const std::filesystem::path& path,
+                                             const std::vector<std::string>& names) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string(), "cannot be read");
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(path.string(), "is empty");
+  const std::vector<std::string> header = csv::SplitLine(line);
+  std::vector<int> index;
+  for (const auto& n : names) {
+    const auto it = std::find(header.begin(), header.end(), n);
+    if (it == header.end()) throw InputError(path.string() + ":1", fmt::format("no column \"{}\"", n));
+    index.push_back(static_cast<int>(it - header.begin()));
+  }
+  std::vector<std::vector<double>> cols(names.size());
+  for (int row = 2; std::getline(in, line); ++row) {
+    if (line.empty()) continue;
+    const std::vector<std::string> cells = csv::SplitLine(line);
+    const std::string at = fmt::format("{}:{}", path.string(), row);
+    for (std::size_t k = 0; k < names.size(); ++k) cols[k].push_back(csv::Number(cells, index[k], names[k], at));
+  }
+  return cols;
+}
+
+// lco couple's model name from the summary's flow label (config::CfdFlowLabel, or the analytic
+// model's own name).
+std::string ModelOfFlowLabel(const std::string& label, const std::string& where) {
+  for (const char* m : {"sa", "sst", "ke", "laminar", "euler"})
+    if (label == config::CfdFlowLabel(m)) return m;
+  if (IsAnalyticModel(label) || label.rfind("rom:", 0) == 0) return label;
+  throw InputError(where, fmt::format("\"{}\" is not a flow model of lco couple", label));
+}
+
+}  // namespace
+
+std::filesystem::path CoupledRunCaseFile(const std::filesystem::path& run) {
+  const nlohmann::json j = ReadRunSummary(run);
+  const std::string file = (run / "summary.json").string();
+  if (!j.contains("case") || !j["case"].is_object() || !j["case"].contains("file") || !j["case"]["file"].is_string())
+    throw InputError(file + ": case.file", "missing: give the run's case (--case)");
+  return j["case"]["file"].get<std::string>();
+}
+
+Dataset ReadCoupledRunDataset(const std::filesystem::path& run, config::Case c) {
+  const nlohmann::json j = ReadRunSummary(run);
+  const std::string file = (run / "summary.json").string();
+  const double velocity = SummaryNumber(j, file, nullptr, "velocity_m_s");
+  const double dt = SummaryNumber(j, file, "coupling", "time_step_s");
+  if (!(velocity > 0.0) || !(dt > 0.0)) throw InputError(file, "velocity and time step must be positive");
+  if (!j.contains("case") || !j["case"].contains("aero_model") || !j["case"]["aero_model"].is_string())
+    throw InputError(file + ": case.aero_model", "missing (a summary of lco couple?)");
+  const std::string model = ModelOfFlowLabel(j["case"]["aero_model"].get<std::string>(), file + ": case.aero_model");
+  c.flow.velocity = velocity;
+  march::CoupledRunSummary s;
+  march::History& h = s.result.history;
+  const std::filesystem::path history = run / "history.csv";
+  auto cols = ReadColumns(history, {"t_s", "h_m", "alpha_rad", "hdot_m_s", "alphadot_rad_s", "hddot_m_s2",
+                                    "alphaddot_rad_s2", "lift_N", "moment_Nm"});
+  if (cols[0].size() < 2) throw InputError(history.string(), "has fewer than two rows");
+  for (std::size_t i = 0; i < cols[0].size(); ++i)
+    if (std::abs(cols[0][i] - i * dt) > 1e-6 + 1e-9 * i * dt)
+      throw InputError(fmt::format("{}:{}", history.string(), i + 2),
+                       fmt::format("t_s = {} is not step {} of {} s (summary.json): not one run's record", cols[0][i],
+                                   i, dt));
+  for (std::size_t i = 0; i < cols[0].size(); ++i) h.t.push_back(i * dt);
+  h.h = std::move(cols[1]);
+  h.alpha = std::move(cols[2]);
+  h.hdot = std::move(cols[3]);
+  h.alphadot = std::move(cols[4]);
+  h.hddot = std::move(cols[5]);
+  h.alphaddot = std::move(cols[6]);
+  h.lift = std::move(cols[7]);
+  h.moment = std::move(cols[8]);
+  const std::filesystem::path coupling = run / "coupling.csv";
+  if (std::filesystem::exists(coupling)) s.log.cd = ReadColumns(coupling, {"cd"})[0];
+  // CoupledRunDataset reads the log's size from its residuals.
+  s.log.residual.assign(s.log.cd.size(), 0.0);
+  if (j.contains("integrator") && j["integrator"].is_object() && j["integrator"].contains("wall_seconds") &&
+      j["integrator"]["wall_seconds"].is_number())
+    s.wall_seconds = j["integrator"]["wall_seconds"].get<double>();
+  nlohmann::json signal = {{"type", "coupled run"}, {"run", run.string()}, {"velocity_m_s", velocity},
+                           {"verdict", j.value("verdict", "")}};
+  if (j.contains("case") && j["case"].contains("alpha0_rad")) signal["alpha0_rad"] = j["case"]["alpha0_rad"];
+  if (j.contains("case") && j["case"].contains("h0_m")) signal["h0_m"] = j["case"]["h0_m"];
+  Dataset d = CoupledRunDataset(c, model, s, signal);
+  d.manifest.source = "lco couple";
+  d.manifest.source_file = run.string();
+  d.manifest.notes.push_back(fmt::format("read back from {} (history.csv, coupling.csv, summary.json)", run.string()));
   return d;
 }
 

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The identified aerodynamic ROM of the NATA section (issue "identified nonlinear aerodynamic ROM").
 #   1. ground truth: Jones-Wagner records (CVODE) fitted, frequency response and fold checked;
-#   2. the SA ROMs from the shipped campaign training/nata-sa-2ms: linear, nonlinear (the shipped
-#      models/nata-sa.rom.json) and the "floor" (order 2 on the single 18 m/s both-multisine);
+#   2. the SA ROMs from the shipped campaign training/nata-sa-2ms and the RANS-coupled LCO record
+#      training/nata-sa-couple18: linear, nonlinear (the shipped models/nata-sa.rom.json) and the
+#      "floor" (order 2 on the single 18 m/s both-multisine);
 #   3. their LCOs by time marching (lco simulate) at the velocities of the RANS-coupled runs,
 #      the coupled scheme's own time-step error (lco couple with the analytic Jones-Wagner flow
 #      module against lco simulate), and the bifurcation diagrams (lco branch);
@@ -17,6 +18,10 @@ out="${OUT:-studies/rom/out}"  # OUT=studies/rom/out-4ms with TRAINING=training/
 mkdir -p "$out/lco"
 case=models/nata.toml
 training="${TRAINING:-training/nata-sa-2ms}"  # TRAINING=training/nata-sa: the first campaign (4.06 ms)
+# Beside the forced motions, one RANS-coupled LCO (18 m/s at the campaign's step; RESULTS.md
+# section 8): `lco train from-run studies/nata-rans/out/half18 --case models/nata.toml --out
+# training/nata-sa-couple18`. EXTRA= (empty) fits the forced motions alone, as section 7 did.
+extra="${EXTRA-training/nata-sa-couple18}"
 
 # 1. Ground truth.
 [ -f "$out/jones/campaign.json" ] || $lco train run studies/rom/jones/plan.toml --out "$out/jones"
@@ -27,7 +32,7 @@ $lco rom info "$out/jones-fit/model.rom.json" --k 0.04:0.45:0.01 --json >"$out/j
 # 2. The SA ROMs (fits exit 1 when held-out records fail the pass marks: kept and reported).
 for s in linear nonlinear; do
   rm -rf "$out/$s"
-  $lco rom fit "$training" --structure $s --out "$out/$s" >"$out/$s.log" 2>&1 || true
+  $lco rom fit "$training" $extra --structure $s --out "$out/$s" >"$out/$s.log" 2>&1 || true
 done
 rm -rf "$out/floor"
 $lco rom fit "$training/records/both-multisine_U18_sa" --order 2 --out "$out/floor" \

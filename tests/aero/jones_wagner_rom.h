@@ -12,7 +12,9 @@
 // the lag of w is the same combination of the per-input lags, so
 //   D   = [2 pi (1 - psi1 - psi2) (1, 1, 1/2 - a) + (0, 0, pi);
 //          pi (a + 1/2) (1 - psi1 - psi2) (1, 1, 1/2 - a) - (0, 0, (pi/2)(1/2 - a))],
-//   C_i = [2 pi psi_i (1, 1, 1/2 - a);  pi (a + 1/2) psi_i (1, 1, 1/2 - a)],  lambda_i = eps_i.
+//   C_i = [2 pi psi_i (1, 1, 1/2 - a);  pi (a + 1/2) psi_i (1, 1, 1/2 - a)],  lambda_i = eps_i,
+// in format 1's form (a lag per input); aero::ConvertFormat1 folds the pitch-rate lag into D and
+// C_i's first column, so that the tests also hold that map exact.
 #pragma once
 
 #include <Eigen/Dense>
@@ -61,6 +63,7 @@ inline aero::RomFile JonesWagnerRom(double elastic_axis, double semichord = 0.10
   p.cm_poly.assign(aero::kRomPowers.size(), 0.0);
   p.cl_used.assign(aero::kRomPowers.size(), false);
   p.cm_used.assign(aero::kRomPowers.size(), false);
+  p = aero::ConvertFormat1(p);
   rom.section.semichord = semichord;
   rom.section.elastic_axis = a;
   rom.section.flow_model = "theodorsen";

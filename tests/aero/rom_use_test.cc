@@ -86,14 +86,14 @@ TEST(JonesWagnerRom, FrequencyResponseIsTheodorsenJonesToRoundOff) {
 }
 
 TEST(JonesWagnerRom, LoadsAndRatesAreThoseOfJonesWagnerTheodorsen) {
-  // The same flow in both models' states: Theodorsen's x_i (m) and the ROM's per-input lags
-  // (xi_i1 rad, xi_i2 and xi_i3 m/s) are related by eps_i x_i / b = xi_i1 + (xi_i2 + (1/2 - a)
-  // xi_i3) / U, the lag of the downwash angle.
+  // The same flow in both models' states: Theodorsen's x_i (m) and the ROM's lags (xi_i1 rad,
+  // xi_i2 m/s) are related by eps_i x_i / b = xi_i1 + xi_i2 / U + (1/2 - a) lambda_i (alpha -
+  // xi_i1), the lag of the downwash angle (the last term the lag of b alpha'/U over U).
   const SectionFlow s = NataSection();
   const double b = s.semichord;
   const RomAeroModel rom(JonesWagnerRom(kA), s, "rom:jw");
   const JonesWagnerTheodorsen jw(s);
-  ASSERT_EQ(rom.num_states(), 6);
+  ASSERT_EQ(rom.num_states(), 4);
   EXPECT_LE((rom.AddedMass() - jw.AddedMass()).norm(), 1e-15 * jw.AddedMass().norm());
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> r(-1.0, 1.0);
@@ -101,28 +101,27 @@ TEST(JonesWagnerRom, LoadsAndRatesAreThoseOfJonesWagnerTheodorsen) {
   for (int trial = 0; trial < 20; ++trial) {
     const Motion m{0.02 * r(rng), 0.2 * r(rng), 0.3 * r(rng), 2.0 * r(rng)};
     const double u = 18.0 + 4.0 * r(rng);
-    double xr[6], xt[2], lag[2];
+    double xr[4], xt[2], lag[2];
     for (int i = 0; i < 2; ++i) {
-      xr[3 * i] = 0.2 * r(rng);
-      xr[3 * i + 1] = 0.3 * r(rng);
-      xr[3 * i + 2] = 0.2 * r(rng);
-      lag[i] = xr[3 * i] + (xr[3 * i + 1] + (0.5 - kA) * xr[3 * i + 2]) / u;
+      xr[2 * i] = 0.2 * r(rng);
+      xr[2 * i + 1] = 0.3 * r(rng);
+      lag[i] = xr[2 * i] + xr[2 * i + 1] / u + (0.5 - kA) * eps[i] * (m.alpha - xr[2 * i]);
       xt[i] = b * lag[i] / eps[i];
     }
     Loads lr, lt;
-    double dr[6], dt[2];
+    double dr[4], dt[2];
     rom.Evaluate(m, u, xr, &lr, dr);
     jw.Evaluate(m, u, xt, &lt, dt);
     EXPECT_NEAR(lr.lift, lt.lift, 1e-12 * std::abs(lt.lift) + 1e-13) << "trial " << trial;
     EXPECT_NEAR(lr.moment, lt.moment, 1e-12 * std::abs(lt.moment) + 1e-13) << "trial " << trial;
     for (int i = 0; i < 2; ++i) {
-      const double lag_rate = dr[3 * i] + (dr[3 * i + 1] + (0.5 - kA) * dr[3 * i + 2]) / u;
+      const double lag_rate = dr[2 * i] + dr[2 * i + 1] / u + (0.5 - kA) * eps[i] * (m.alphadot - dr[2 * i]);
       EXPECT_NEAR(lag_rate, eps[i] * dt[i] / b, 1e-12 * std::abs(eps[i] * dt[i] / b) + 1e-13);
     }
   }
   // Held still, the settled states give Theodorsen's steady loads.
   const Motion held{0.0, 0.1, 0.0, 0.0};
-  double xr[6], xt[2], dr[6], dt[2];
+  double xr[4], xt[2], dr[4], dt[2];
   rom.SteadyStates(held, 18.0, xr);
   jw.SteadyStates(held, 18.0, xt);
   Loads lr, lt;
@@ -146,7 +145,7 @@ void ExpectJacobianMatchesCentralDifferences(const RomAeroModel& model, unsigned
     Eigen::VectorXd z(5 + n);
     z << 0.02 * r(rng), 0.3 + 0.05 * r(rng), 0.3 * r(rng), 2.0 * r(rng), 18.0 + 4.0 * r(rng),
         Eigen::VectorXd::Zero(n);
-    for (int k = 0; k < n; ++k) z[5 + k] = (k % 3 == 0 || k == n - 1 ? 0.3 : 1.0) + 0.1 * r(rng);
+    for (int k = 0; k < n; ++k) z[5 + k] = (k % 2 == 0 || k == n - 1 ? 0.3 : 1.0) + 0.1 * r(rng);
     auto eval = [&](const Eigen::VectorXd& v) {
       const Motion m{v[0], v[1], v[2], v[3]};
       Loads l;
@@ -183,10 +182,10 @@ TEST(RomAeroModel, ExactJacobianOfTheLinearRomMatchesCentralDifferences) {
 
 TEST(RomAeroModel, ExactJacobianOfTheNonlinearRomMatchesCentralDifferences) {
   const RomAeroModel model(NonlinearRom(kA), NataSection(), "rom:nl");
-  ASSERT_EQ(model.num_states(), 7);
+  ASSERT_EQ(model.num_states(), 5);
   // The nonlinear terms are there: the loads differ from the linear ROM's at phi = 0.3.
   const RomAeroModel linear(JonesWagnerRom(kA), NataSection(), "rom:lin");
-  double x[7] = {0.3, 0.0, 0.0, 0.3, 0.0, 0.0, 0.3}, xdot[7];
+  double x[5] = {0.3, 0.0, 0.3, 0.0, 0.3}, xdot[5];
   Loads nl, lin;
   model.Evaluate(Motion{0.0, 0.3, 0.0, 0.0}, 18.0, x, &nl, xdot);
   linear.Evaluate(Motion{0.0, 0.3, 0.0, 0.0}, 18.0, x, &lin, xdot);
@@ -252,7 +251,7 @@ RomFile OddRom(bool nonlinear) {
   p.c.push_back(Eigen::Matrix<double, 2, 3>::Zero());
   for (auto& c : p.c)
     for (int i = 0; i < 2; ++i)
-      for (int j = 0; j < 3; ++j) c(i, j) += r(rng) / 3.0;
+      for (int j = 0; j < kRomLagInputs; ++j) c(i, j) += r(rng) / 3.0;
   p.d(1, 2) += std::sqrt(2.0) * 1e-9;
   if (nonlinear) {
     p.lambda_phi = std::exp(-1.0 / 3.0);
@@ -299,6 +298,99 @@ TEST(RomFile, RoundTripKeepsEveryParameterExactly) {
     sb << b.rdbuf();
     EXPECT_EQ(sa.str(), sb.str());
   }
+}
+
+// Format 1 (a lag state per input, the pitch rate's too) is read as the same model in format 2's
+// form: the same frequency response, and the covariance carried through the map's Jacobian.
+TEST(RomFile, FormatOneIsReadAsTheSameModelWithItsCovarianceMapped) {
+  const TempDir dir;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> r(-1.0, 1.0);
+  RomFile old = OddRom(true);
+  RomParameters& p = old.parameters;
+  for (auto& c : p.c) c.col(2) << r(rng), r(rng);  // Pitch-rate lags, as format 1 fitted them.
+  // Format 1's packing: log lambda, C (six per pole), D, log lambda_phi, the used terms.
+  std::vector<double> packed;
+  for (double l : p.lambda) packed.push_back(std::log(l));
+  for (const auto& c : p.c)
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 3; ++j) packed.push_back(c(i, j));
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 3; ++j) packed.push_back(p.d(i, j));
+  packed.push_back(std::log(p.lambda_phi));
+  for (std::size_t q = 0; q < kRomPowers.size(); ++q)
+    if (p.cl_used[q]) packed.push_back(p.cl_poly[q]);
+  for (std::size_t q = 0; q < kRomPowers.size(); ++q)
+    if (p.cm_used[q]) packed.push_back(p.cm_poly[q]);
+  const int n_old = static_cast<int>(packed.size());
+  Eigen::MatrixXd g(n_old, n_old);
+  for (int i = 0; i < n_old; ++i)
+    for (int j = 0; j < n_old; ++j) g(i, j) = r(rng);
+  const Eigen::MatrixXd cov_old = g * g.transpose() * 1e-3;
+  // The file as format 1 wrote it.
+  const fs::path file = dir.path() / "old.rom.json";
+  {
+    RomFile tmp = old;
+    tmp.parameters.c.assign(p.c.size(), Eigen::Matrix<double, 2, 3>::Zero());
+    tmp.covariance.resize(0, 0);
+    WriteRom(file, tmp);
+  }
+  std::ifstream in(file);
+  nlohmann::json j = nlohmann::json::parse(in);
+  in.close();
+  j["format"] = 1;
+  j["linear"]["c"] = nlohmann::json::array();
+  for (const auto& c : p.c)
+    j["linear"]["c"].push_back({{c(0, 0), c(0, 1), c(0, 2)}, {c(1, 0), c(1, 1), c(1, 2)}});
+  j["parameters"]["values"] = packed;
+  j["parameters"]["covariance"] = nlohmann::json::array();
+  for (int i = 0; i < n_old; ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int k = 0; k < n_old; ++k) row.push_back(cov_old(i, k));
+    j["parameters"]["covariance"].push_back(row);
+  }
+  std::ofstream(file) << j.dump(1);
+  const RomFile back = ReadRom(file);
+  EXPECT_EQ(back.format, 2);
+  EXPECT_EQ(back.parameters.num_states(), 2 * 3 + 1);
+  for (const auto& c : back.parameters.c) EXPECT_TRUE(c.col(2).isZero(0.0));
+  for (double k : {0.01, 0.1, 0.45, 2.0}) {
+    const FrequencyPoint a = FrequencyResponse(p, kA, k), b = FrequencyResponse(back.parameters, kA, k);
+    for (auto [x, y] : {std::pair{a.cl_pitch, b.cl_pitch}, std::pair{a.cm_pitch, b.cm_pitch},
+                        std::pair{a.cl_plunge, b.cl_plunge}, std::pair{a.cm_plunge, b.cm_plunge}})
+      EXPECT_LE(std::abs(x - y), 1e-12 * std::max(1.0, std::abs(x))) << "k " << k;
+  }
+  // The Jacobian of the map against central differences of it, and the covariance through it.
+  Eigen::MatrixXd jac;
+  ConvertFormat1(p, &jac);
+  ASSERT_EQ(jac.cols(), n_old);
+  ASSERT_EQ(jac.rows(), static_cast<int>(back.parameters.Pack().size()));
+  auto map = [&](const std::vector<double>& v) {
+    RomParameters q = p;
+    std::size_t k = 0;
+    for (double& l : q.lambda) l = std::exp(v[k++]);
+    for (auto& c : q.c)
+      for (int i = 0; i < 2; ++i)
+        for (int jj = 0; jj < 3; ++jj) c(i, jj) = v[k++];
+    for (int i = 0; i < 2; ++i)
+      for (int jj = 0; jj < 3; ++jj) q.d(i, jj) = v[k++];
+    q.lambda_phi = std::exp(v[k++]);
+    for (std::size_t m = 0; m < kRomPowers.size(); ++m)
+      if (q.cl_used[m]) q.cl_poly[m] = v[k++];
+    for (std::size_t m = 0; m < kRomPowers.size(); ++m)
+      if (q.cm_used[m]) q.cm_poly[m] = v[k++];
+    const std::vector<double> out = ConvertFormat1(q).Pack();
+    return Eigen::Map<const Eigen::VectorXd>(out.data(), static_cast<int>(out.size())).eval();
+  };
+  for (int c = 0; c < n_old; ++c) {
+    std::vector<double> vp = packed, vm = packed;
+    const double h = 1e-6 * (1.0 + std::abs(packed[c]));
+    vp[c] += h;
+    vm[c] -= h;
+    const Eigen::VectorXd fd = (map(vp) - map(vm)) / (2.0 * h);
+    for (int i = 0; i < jac.rows(); ++i) EXPECT_NEAR(jac(i, c), fd[i], 1e-7 * (1.0 + std::abs(fd[i]))) << i << ", " << c;
+  }
+  EXPECT_LE((back.covariance - jac * cov_old * jac.transpose()).norm(), 1e-14 * cov_old.norm());
 }
 
 // A ROM file edited into nonsense: ReadRom names the key (where() = "FILE: KEY") and the value.
@@ -369,11 +461,11 @@ INSTANTIATE_TEST_SUITE_P(
                    false,
                    [](nlohmann::json& j) { j["linear"]["c"].erase(2); },
                    "linear.c",
-                   {"one 2 x 3 matrix per pole", "3"}},
+                   {"one 2 x 2 matrix per pole", "3"}},
         BadRomCase{"NanAsAString",
                    false,
-                   [](nlohmann::json& j) { j["linear"]["c"][0][1][2] = "NaN"; },
-                   "linear.c[0][1][2]",
+                   [](nlohmann::json& j) { j["linear"]["c"][0][1][1] = "NaN"; },
+                   "linear.c[0][1][1]",
                    {"\"NaN\"", "not a number"}},
         BadRomCase{"NullNumber",
                    false,
@@ -411,7 +503,7 @@ INSTANTIATE_TEST_SUITE_P(
                    false,
                    [](nlohmann::json& j) { j["parameters"]["covariance"] = {{1.0}}; },
                    "parameters.covariance",
-                   {"27 x 27"}},
+                   {"21 x 21"}},
         BadRomCase{"EnvelopeBandReversed",
                    false,
                    [](nlohmann::json& j) { j["envelope"]["k_max"] = 0.0; },
@@ -473,7 +565,7 @@ TEST(LoadRomAeroModel, NamesWhereForNoFileAMissingFileAndAnotherAxis) {
   WriteRom(good, JonesWagnerRom(kA));
   const auto model = LoadRomAeroModel(good, NataSection(), "--aero");
   EXPECT_EQ(model->name(), "rom:" + good.string());
-  EXPECT_EQ(model->num_states(), 6);
+  EXPECT_EQ(model->num_states(), 4);
 }
 
 }  // namespace

@@ -250,7 +250,7 @@ TEST_F(AeroRom, InfoAndKeysShowTheRom) {
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string& o = r.out;
   EXPECT_PRED2(Contains, o, "rom (aero.model = rom:" + rom_.string() + ")");
-  EXPECT_PRED2(Contains, o, "linear, order 2 (lag poles 0.0455, 0.3; 6 states)");
+  EXPECT_PRED2(Contains, o, "linear, order 2 (lag poles 0.0455, 0.3; 4 states)");
   EXPECT_PRED2(Contains, o, "static lift slope");
   EXPECT_PRED2(Contains, o, "b = 0.1064 m, a = -0.4");
   EXPECT_PRED2(Contains, o, "envelope");

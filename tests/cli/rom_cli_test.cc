@@ -86,8 +86,21 @@ TEST_F(RomCli, BadInputIsOneLineAndExitTwo) {
   Write("other/dataset.json", manifest);
   ExpectRejected(Run({"rom", "fit", rec.string(), (tmp_ / "other").string(), "--out", out.string()}),
                  {"elastic axis"}, out);
-  // Too short for the order.
-  ExpectRejected(Run({"rom", "fit", rec.string(), "--order", "8", "--out", out.string()}), {"too few"}, out);
+  // Too short for the order: the record's first 600 samples (order 8: 46 parameters, 920 samples).
+  fs::copy(rec, tmp_ / "short", fs::copy_options::recursive);
+  {
+    std::istringstream rows(ReadFile(rec / "loads.csv"));
+    std::string line, kept;
+    for (int n = 0; n < 601 && std::getline(rows, line); ++n) kept += line + "\n";
+    Write("short/loads.csv", kept);
+    std::string m = ReadFile(tmp_ / "short" / "dataset.json");
+    const std::string samples = "\"samples\": 1176";
+    ASSERT_NE(m.find(samples), std::string::npos);
+    m.replace(m.find(samples), samples.size(), "\"samples\": 600");
+    Write("short/dataset.json", m);
+  }
+  ExpectRejected(Run({"rom", "fit", (tmp_ / "short").string(), "--order", "8", "--out", out.string()}), {"too few"},
+                 out);
   // A ROM file edited into nonsense.
   const fs::path bad = Write("bad.rom.json", "{\"kind\": \"lcokit-rom\", \"format\": 1, \"structure\": \"linear\"}");
   ExpectRejected(Run({"rom", "info", bad.string()}), {"bad.rom.json", "section"}, out);

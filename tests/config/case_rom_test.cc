@@ -95,9 +95,9 @@ TEST_F(CaseWithRom, ACaseFileNamesItsRomRelativeToItsFolder) {
   EXPECT_EQ(ValueText(c, "aero.model"), AeroModelLabel(c));
   const std::shared_ptr<const aero::AeroModel> model = MakeAeroModel(c);
   EXPECT_EQ(model->name(), AeroModelLabel(c));
-  EXPECT_EQ(model->num_states(), 6);
+  EXPECT_EQ(model->num_states(), 4);
   EXPECT_NE(dynamic_cast<const aero::RomAeroModel*>(model.get()), nullptr);
-  EXPECT_EQ(MakeSystem(c).size(), 4 + 6);
+  EXPECT_EQ(MakeSystem(c).size(), 4 + 4);
   // The ROM's parameters are the file's.
   EXPECT_EQ(c.aero.rom->parameters.lambda, testing::JonesWagnerRom(-0.4).parameters.lambda);
   EXPECT_TRUE(c.warnings.empty());

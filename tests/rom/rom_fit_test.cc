@@ -107,7 +107,7 @@ RomParameters PlantedLinear() {
   p.c[1] << 1.7, 1.9, 1.1, 0.25, 0.3, 0.12;
   p.cl_poly = p.cm_poly = {0.0, 0.0};
   p.cl_used = p.cm_used = {false, false};
-  return p;
+  return aero::ConvertFormat1(p);  // Written with pitch-rate lags; the model's own form.
 }
 
 double FrequencyResponseError(const RomParameters& fitted, const RomParameters& truth, double a, bool jones) {

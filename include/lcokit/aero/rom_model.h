@@ -8,11 +8,16 @@
 // on q c^2 (c = 2 b, q = rho U^2 / 2), without the added-mass part.
 //
 //   Linear part (Roger's rational-function form, shared real lag poles):
-//     d xi_ij / ds = lambda_i (u_j - xi_ij),          i = 1..n, j = 1..3,  lambda_i > 0
-//     y_lin = D u + sum_i C_i xi_i                    (C_i: 2 x 3, D: 2 x 3)
+//     d xi_ij / ds = lambda_i (u_j - xi_ij),          i = 1..n, j = 1, 2 (alpha, h'/U), lambda_i > 0
+//     y_lin = D u + sum_i C_i xi_i                    (C_i: 2 x 2, D: 2 x 3)
 //   The steady gain is D + sum_i C_i, the frequency response D + sum_i C_i lambda_i/(i k + lambda_i).
 //   Stable by construction: lambda_i = exp(theta_i) is what the fit varies, so every pole
-//   -lambda_i is negative real.
+//   -lambda_i is negative real. The pitch rate has no lag state of its own: since b alpha'/U is
+//   d alpha/ds, its lag would be lambda_i (alpha - xi_i1), a combination of D and C_i's first
+//   column. (Format 1 had it, three states per pole: a direction the fit could not identify, along
+//   which the fitted C and D grew to hundreds and cancelled, so that the loads amplified any
+//   mismatch between a record's alpha and alpha' a hundredfold. ReadRom converts such a file
+//   exactly.) In memory C_i is 2 x 3 with a zero third column, so that it multiplies u.
 //
 //   Nonlinear part (structure "nonlinear"): the separation lag. A state phi follows the
 //   three-quarter-chord downwash angle w = alpha + h'/U + (1/2 - a) b alpha'/U with its own time
@@ -54,12 +59,14 @@ std::string ToString(RomStructure structure);
 
 // The exponents of the nonlinear library.
 inline const std::vector<int> kRomPowers = {3, 5};
+// The inputs with lag states: alpha and h'/U (not b alpha'/U, whose lag those give).
+inline constexpr int kRomLagInputs = 2;
 
 struct RomParameters {
   RomStructure structure = RomStructure::kLinear;
   std::vector<double> lambda;  // Lag poles (reduced), > 0.
   Eigen::Matrix<double, 2, 3> d = Eigen::Matrix<double, 2, 3>::Zero();
-  std::vector<Eigen::Matrix<double, 2, 3>> c;  // One per pole.
+  std::vector<Eigen::Matrix<double, 2, 3>> c;  // One per pole; the third column (pitch rate) zero.
   // Nonlinear part (structure kNonlinear).
   double lambda_phi = 0.0;
   // cl_poly[p], cm_poly[p]: the coefficient of phi^kRomPowers[p]; cl_used[p], cm_used[p]: whether
@@ -68,8 +75,8 @@ struct RomParameters {
   std::vector<bool> cl_used, cm_used;
 
   int order() const { return static_cast<int>(lambda.size()); }
-  // States: 3 per pole, then phi.
-  int num_states() const { return 3 * order() + (structure == RomStructure::kNonlinear ? 1 : 0); }
+  // States: kRomLagInputs per pole, then phi.
+  int num_states() const { return kRomLagInputs * order() + (structure == RomStructure::kNonlinear ? 1 : 0); }
   // The free parameters as the fit sees them (log of the poles, then C, D, log lambda_phi and the
   // used polynomial coefficients), and back.
   std::vector<double> Pack() const;
@@ -100,7 +107,7 @@ struct RomSection {
 };
 
 struct RomFile {
-  int format = 1;
+  int format = 2;
   RomParameters parameters;
   Eigen::MatrixXd covariance;  // Of Pack(), empty if not computed.
   RomSection section;
@@ -116,8 +123,15 @@ nlohmann::json EnvelopeJson(const RomEnvelope& envelope);
 // The standard errors of Pack() (square roots of the covariance's diagonal); empty without one.
 std::vector<double> StandardErrors(const RomFile& rom);
 // Reads and checks a ROM file: InputError("FILE: KEY", ...) for a missing key, a wrong type, a
-// non-finite number, a pole that is not positive, a matrix of the wrong size.
+// non-finite number, a pole that is not positive, a matrix of the wrong size. A format 1 file (a
+// pitch-rate lag state per pole) comes back in format 2's form, the same model for every motion
+// (ConvertFormat1), its covariance carried through the map's Jacobian.
 RomFile ReadRom(const std::filesystem::path& path);
+// Folds the pitch-rate lag columns C_i(:, 3) of a format 1 model into D(:, 1) and C_i(:, 1)
+// (xi_i3 = lambda_i (alpha - xi_i1)); *jacobian, if given, is d Pack(new) / d Pack(old) with
+// Pack(old) format 1's packing (six C entries per pole).
+RomParameters ConvertFormat1(const RomParameters& old, Eigen::MatrixXd* jacobian = nullptr);
+
 
 // The model's outputs in reduced form (for the fit, validation and frequency responses), templated
 // on the scalar so that Ceres differentiates a whole simulated record.
@@ -170,7 +184,7 @@ FrequencyPoint TheodorsenFrequencyResponse(double elastic_axis, double k, bool j
 double StaticLiftSlope(const RomParameters& p);
 
 // The ROM as an AeroModel of a section: loads L0 = rho U^2 b span CL, M0 = 2 rho U^2 b^2 span CM,
-// the added mass of potential flow. States (physical time): xi_i1 (rad), xi_i2 and xi_i3 (m/s,
+// the added mass of potential flow. States (physical time): per pole xi_i1 (rad) and xi_i2 (m/s,
 // scaled by U so that U = 0 is regular), then phi (rad).
 class RomAeroModel final : public TemplatedAeroModel<RomAeroModel> {
  public:

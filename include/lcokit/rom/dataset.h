@@ -33,7 +33,7 @@ extern const std::vector<std::string> kColumns;
 
 struct DatasetManifest {
   int format = 1;                // Of the dataset folder.
-  std::string source = "lcokit";  // lcokit | openfoam | su2 | csv
+  std::string source = "lcokit";  // lcokit | openfoam | su2 | csv | lco couple (train from-run) | lco couple
   std::string source_file;       // The imported file (empty for lcokit runs).
   std::string lcokit_version;    // That wrote the dataset.
   std::string flow_model;        // sa, sst, ke, laminar, euler, theodorsen, quasi-steady, or

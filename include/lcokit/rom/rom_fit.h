@@ -16,8 +16,8 @@
 //  4. Candidates are compared after at most 60 iterations, the chosen one is solved to the end.
 //     Order (1..max_order, or the one asked) and the nonlinear terms (each subset of {phi^3,
 //     phi^5} for CL and for CM) are chosen on the held-out records when there are any (by the
-//     sum of their NRMSEs over the pass marks; the smallest model within 2 % of the best), else
-//     by the Bayesian information criterion on the training residuals.
+//     sum of their NRMSEs over the pass marks; the smallest model within 2 % of the best, or
+//     within 1e-3 of it), else by the Bayesian information criterion on the training residuals.
 //  5. The covariance of the parameters: Ceres's (J^T J)^-1 at the optimum times the residual
 //     variance. The residuals of neighbouring samples are correlated, so these standard errors
 //     are optimistic; they rank parameters, they do not bound them.

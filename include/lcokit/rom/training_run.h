@@ -62,4 +62,14 @@ TrainingRunSummary RunTrainingRecord(const config::Case& c, const TrainingRunOpt
 Dataset CoupledRunDataset(const config::Case& c, const std::string& model, const march::CoupledRunSummary& s,
                           const nlohmann::json& signal);
 
+// A coupled run's folder read back (lco couple --out, or a point folder of lco spot-check) as the
+// dataset CoupledRunDataset makes of it in memory: history.csv (motion, accelerations, loads),
+// coupling.csv (cd), summary.json (velocity, time step, flow). `c` is the run's case (its
+// section, flow and grid; the velocity is taken from summary.json). The times are i dt of the
+// summary's step (history.csv prints them to the microsecond). InputError naming the file and
+// the column, row or key.
+Dataset ReadCoupledRunDataset(const std::filesystem::path& run, config::Case c);
+// The case file summary.json names (what ReadCoupledRunDataset needs when no other is given).
+std::filesystem::path CoupledRunCaseFile(const std::filesystem::path& run);
+
 }  // namespace lcokit::rom

@@ -72,7 +72,10 @@ void SimulateReduced(const std::vector<T>& lambda, const std::vector<Eigen::Matr
   auto downwash = [&](const Eigen::Vector3d& u) { return u[0] + u[1] + wa * u[2]; };
   // Steady state at the first sample.
   std::vector<Eigen::Matrix<T, 3, 1>> xi(order);
-  for (int i = 0; i < order; ++i) xi[i] = r.u[0].cast<T>();
+  for (int i = 0; i < order; ++i) {
+    xi[i] = r.u[0].cast<T>();
+    xi[i][2] = T(0.0);  // No pitch-rate lag (C_i's third column is zero).
+  }
   T phi = T(downwash(r.u[0]));
   for (std::size_t k = 0; k < n; ++k) {
     if (k > 0) {
@@ -82,7 +85,7 @@ void SimulateReduced(const std::vector<T>& lambda, const std::vector<Eigen::Matr
       const Eigen::Vector3d& du1 = r.du[k];
       for (int i = 0; i < order; ++i) {
         const internal::LagStep<T>& s = steps[i];
-        for (int j = 0; j < 3; ++j)
+        for (int j = 0; j < kRomLagInputs; ++j)
           xi[i][j] = s.e * xi[i][j] + s.w00 * u0[j] + s.w10 * du0[j] + s.w01 * u1[j] + s.w11 * du1[j];
       }
       if (nonlinear) {
@@ -120,19 +123,17 @@ void RomAeroModel::Compute(const T* z, T* out) const {
   T cm2 = u * u * (p_.d(1, 0) * alpha) + u * (p_.d(1, 1) * hdot + p_.d(1, 2) * b * alphadot);
   const T rate = u / b;
   for (int i = 0; i < order; ++i) {
-    const T& x1 = x[3 * i];
-    const T& x2 = x[3 * i + 1];
-    const T& x3 = x[3 * i + 2];
+    const T& x1 = x[kRomLagInputs * i];
+    const T& x2 = x[kRomLagInputs * i + 1];
     const Eigen::Matrix<double, 2, 3>& ci = p_.c[i];
-    cl2 += u * u * (ci(0, 0) * x1) + u * (ci(0, 1) * x2 + ci(0, 2) * x3);
-    cm2 += u * u * (ci(1, 0) * x1) + u * (ci(1, 1) * x2 + ci(1, 2) * x3);
+    cl2 += u * u * (ci(0, 0) * x1) + u * (ci(0, 1) * x2);
+    cm2 += u * u * (ci(1, 0) * x1) + u * (ci(1, 1) * x2);
     const double li = p_.lambda[i];
-    out[2 + 3 * i] = rate * li * (alpha - x1);
-    out[3 + 3 * i] = rate * li * (hdot - x2);
-    out[4 + 3 * i] = rate * li * (b * alphadot - x3);
+    out[2 + kRomLagInputs * i] = rate * li * (alpha - x1);
+    out[3 + kRomLagInputs * i] = rate * li * (hdot - x2);
   }
   if (p_.structure == RomStructure::kNonlinear) {
-    const T& phi = x[3 * order];
+    const T& phi = x[kRomLagInputs * order];
     for (std::size_t p = 0; p < kRomPowers.size(); ++p) {
       if (!p_.cl_used[p] && !p_.cm_used[p]) continue;
       T power = phi;
@@ -140,7 +141,7 @@ void RomAeroModel::Compute(const T* z, T* out) const {
       if (p_.cl_used[p]) cl2 += u * u * p_.cl_poly[p] * power;
       if (p_.cm_used[p]) cm2 += u * u * p_.cm_poly[p] * power;
     }
-    out[2 + 3 * order] =
+    out[2 + kRomLagInputs * order] =
         (p_.lambda_phi / b) * (u * alpha + hdot + (0.5 - a) * b * alphadot - u * phi);
   }
   const double lift_scale = s_.density * b * s_.span;
