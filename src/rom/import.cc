@@ -530,6 +530,12 @@ std::map<std::string, std::string> ColumnSpec(const Import& x, const Header& h) 
                       fmt::join(plunges, ", "), fmt::join(pitches, ", ")));
     if (plunges.size() == 1) spec["h_b"] = plunges[0];
     if (pitches.size() == 1) spec["alpha_rad"] = pitches[0];
+  } else {
+    // csv: a column named by a key (t_s, h_m, alpha_rad, ..., cl, cd, cm) is that quantity, the
+    // first such column of each quantity; --columns maps the others.
+    std::array<bool, kQuantities> taken{};
+    for (const auto& k : Keys())
+      if (!taken[k.quantity] && IndexOf(h, k.key) >= 0) spec[k.key] = k.key, taken[k.quantity] = true;
   }
   for (const auto& [key, column] : x.o.columns) {
     const Quantity q = FindKey(key)->quantity;
@@ -551,8 +557,7 @@ Columns ChooseColumns(Import& x, const std::vector<Line>& lines) {
   if (x.Is(ImportFormat::kSu2) && IndexOf(h, "AoA") >= 0)
     src[kAoa] = Source{"aoa_deg", "AoA", IndexOf(h, "AoA"), kDeg, false, false};
   const std::string where = x.Is(ImportFormat::kCsv) ? "--columns" : x.At(h.line);
-  for (const auto& [q, key] :
-       {std::pair{kT, "t_s"}, std::pair{kCl, "cl"}, std::pair{kCd, "cd"}, std::pair{kCm, "cm"}})
+  for (const auto& [q, key] : {std::pair{kT, "t_s"}, std::pair{kCl, "cl"}, std::pair{kCm, "cm"}})
     if (!src[q])
       throw InputError(
           where,
@@ -1007,6 +1012,10 @@ ImportedDataset ImportRecordFromText(const ImportOptions& o, const std::string& 
   const Motion m = MotionOf(x, cols, u, motion_text, raw.first_line);
   NoteColumnConversions(x, cols);
   Loads loads{u.y[kCl], u.y[kCd], u.y[kCm]};
+  if (!cols.src[kCd]) {
+    loads.cd.assign(u.T.size(), 0.0);
+    x.notes.push_back("no drag column: cd = 0 throughout (a ROM of CL and CM does not use it)");
+  }
   if (x.Is(ImportFormat::kOpenFoam)) {
     ConvertOpenFoamLoads(x, cols, m, &loads);
   } else {

@@ -213,6 +213,32 @@ TEST(ImportCsv, NonUniformTimesAreResampledToTheMedianStepAndTheNotesSaySo) {
   EXPECT_TRUE(HasText(d.manifest.notes, "median step 0.001 s"));
 }
 
+TEST(ImportCsv, ColumnsNamedByTheirKeysNeedNoMappingAndTheDragMayBeAbsent) {
+  // t_s, h_m, alpha_rad, cl, cm: lcokit's own names (as a coupled run's history converted by a
+  // script), no cd.
+  std::string text = "t_s,h_m,alpha_rad,cl,cm\n";
+  for (int k = 0; k < 11; ++k) {
+    const double t = 0.001 * k;
+    text += fmt::format("{},{},{},{},{}\n", t, 0.002 + 0.5 * t, 0.01 + 3.0 * t, 0.1 + 20.0 * t, -0.002 + t);
+  }
+  const ImportedDataset d = ImportRecordFromText(Nata(ImportFormat::kCsv, "keys.csv"), text, "");
+  const DatasetRecord& r = d.record;
+  ASSERT_EQ(r.size(), 11u);
+  for (std::size_t k = 0; k < r.size(); ++k) {
+    const double t = 0.001 * k;
+    EXPECT_NEAR(r.h[k], 0.002 + 0.5 * t, 1e-12) << k;
+    EXPECT_NEAR(r.alpha[k], 0.01 + 3.0 * t, 1e-12) << k;
+    EXPECT_NEAR(r.cl[k], 0.1 + 20.0 * t, 1e-12) << k;
+    EXPECT_NEAR(r.cm[k], -0.002 + t, 1e-12) << k;
+    EXPECT_EQ(r.cd[k], 0.0) << k;
+  }
+  EXPECT_TRUE(HasText(d.manifest.notes, "no drag column: cd = 0"));
+  // A mapping still wins over a column of the key's name.
+  ImportOptions o = Nata(ImportFormat::kCsv, "keys.csv");
+  o.columns = ParseColumnMapping("cl=cm");
+  EXPECT_NEAR(ImportRecordFromText(o, text, "").record.cl[10], -0.002 + 0.01, 1e-12);
+}
+
 TEST(ImportDataset, ReadDatasetOfWriteDatasetGivesBackTheImport) {
   const ImportedDataset d = ImportRecord(Nata(ImportFormat::kSu2, "history.csv"));
   const fs::path dir =
@@ -288,10 +314,12 @@ TEST(ImportErrors, AMissingColumnIsNamedWithTheFileAndHeaderLine) {
       << e.what();
   EXPECT_NE(e.complaint().find("--columns cm=NAME"), std::string::npos) << e.what();
   ExpectOneLine(e);
-  // A csv without a mapping of the moment names the key to give.
+  // A csv without a mapping of the moment (and no column named cm) names the key to give.
   ImportOptions o = Nata(ImportFormat::kCsv, "nonuniform.csv");
   o.columns = ParseColumnMapping("t_s=t,h_m=h,alpha_rad=alpha,cl=cl,cd=cd");
-  const InputError csv = ErrorOf([&] { ImportRecord(o); });
+  std::string renamed = ReadFile(kData / "nonuniform.csv");
+  renamed.replace(renamed.find(",cm"), 3, ",moment");
+  const InputError csv = ErrorOf([&] { ImportRecordFromText(o, renamed, ""); });
   EXPECT_EQ(csv.where(), "--columns");
   EXPECT_NE(csv.complaint().find("--columns cm=COLUMN"), std::string::npos) << csv.what();
 }

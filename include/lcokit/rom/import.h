@@ -51,8 +51,8 @@
 // csv: any CSV (',' or ';' separated, quoted names, '#' comment lines before the header), with
 //  --columns KEY=COLUMN,... mapping lcokit's quantities to the file's columns, the unit in the
 //  key (ColumnKeys(): t_s | t_ms, h_m | h_mm | h_b, alpha_rad | alpha_deg, the rates and
-//  accelerations likewise, cl, cd, cm). A column written -NAME is negated (a plunge positive up,
-//  a moment nose down). cm is about the elastic axis unless --moment-reference X_C (a body point
+//  accelerations likewise, cl, cd, cm); a column named by a key needs no mapping, and cd may be
+//  absent (then 0). A column written -NAME is negated (a plunge positive up, a moment nose down). cm is about the elastic axis unless --moment-reference X_C (a body point
 //  on the chord). --columns also overrides the defaults of the other formats.
 //
 // Then, for every format:
