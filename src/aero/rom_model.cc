@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -23,6 +24,14 @@ std::string ToString(RomStructure structure) {
   return structure == RomStructure::kLinear ? "linear" : "nonlinear";
 }
 
+bool RomParameters::has_phi_cl() const {
+  return structure == RomStructure::kNonlinear && std::find(cl_used.begin(), cl_used.end(), true) != cl_used.end();
+}
+
+bool RomParameters::has_phi_cm() const {
+  return structure == RomStructure::kNonlinear && std::find(cm_used.begin(), cm_used.end(), true) != cm_used.end();
+}
+
 std::vector<double> RomParameters::Pack() const {
   std::vector<double> v;
   for (double l : lambda) v.push_back(std::log(l));
@@ -32,7 +41,8 @@ std::vector<double> RomParameters::Pack() const {
   for (int r = 0; r < 2; ++r)
     for (int j = 0; j < 3; ++j) v.push_back(d(r, j));
   if (structure == RomStructure::kNonlinear) {
-    v.push_back(std::log(lambda_phi));
+    if (has_phi_cl()) v.push_back(std::log(lambda_phi));
+    if (has_phi_cm()) v.push_back(std::log(lambda_phi_cm));
     for (std::size_t p = 0; p < kRomPowers.size(); ++p)
       if (cl_used[p]) v.push_back(cl_poly[p]);
     for (std::size_t p = 0; p < kRomPowers.size(); ++p)
@@ -52,7 +62,8 @@ void RomParameters::Unpack(const std::vector<double>& v) {
   for (int r = 0; r < 2; ++r)
     for (int j = 0; j < 3; ++j) d(r, j) = v.at(k++);
   if (structure == RomStructure::kNonlinear) {
-    lambda_phi = std::exp(v.at(k++));
+    if (has_phi_cl()) lambda_phi = std::exp(v.at(k++));
+    if (has_phi_cm()) lambda_phi_cm = std::exp(v.at(k++));
     for (std::size_t p = 0; p < kRomPowers.size(); ++p) cl_poly[p] = cl_used[p] ? v.at(k++) : 0.0;
     for (std::size_t p = 0; p < kRomPowers.size(); ++p) cm_poly[p] = cm_used[p] ? v.at(k++) : 0.0;
   }
@@ -70,7 +81,8 @@ std::vector<std::string> RomParameters::PackedNames() const {
   for (int r = 0; r < 2; ++r)
     for (int j = 0; j < 3; ++j) names.push_back(fmt::format("d {} <- {}", kOut[r], kIn[j]));
   if (structure == RomStructure::kNonlinear) {
-    names.push_back("log lambda_phi");
+    if (has_phi_cl()) names.push_back("log lambda_phi");
+    if (has_phi_cm()) names.push_back("log lambda_phi_cm");
     for (std::size_t p = 0; p < kRomPowers.size(); ++p)
       if (cl_used[p]) names.push_back(fmt::format("cl phi^{}", kRomPowers[p]));
     for (std::size_t p = 0; p < kRomPowers.size(); ++p)
@@ -91,8 +103,10 @@ std::string RomParameters::Problem() const {
   }
   if (!d.allFinite()) return "the D matrix has a non-finite entry";
   if (structure == RomStructure::kNonlinear) {
-    if (!(std::isfinite(lambda_phi) && lambda_phi > 0.0))
+    if (has_phi_cl() && !(std::isfinite(lambda_phi) && lambda_phi > 0.0))
       return fmt::format("lambda_phi is {}: it must be positive and finite", lambda_phi);
+    if (has_phi_cm() && !(std::isfinite(lambda_phi_cm) && lambda_phi_cm > 0.0))
+      return fmt::format("lambda_phi_cm is {}: it must be positive and finite", lambda_phi_cm);
     if (cl_poly.size() != kRomPowers.size() || cm_poly.size() != kRomPowers.size() ||
         cl_used.size() != kRomPowers.size() || cm_used.size() != kRomPowers.size())
       return "the nonlinear terms do not match the library {phi^3, phi^5}";
@@ -196,7 +210,7 @@ void WriteRom(const std::filesystem::path& path, const RomFile& rom) {
       {"outputs", {"cl on q c", "cm about the elastic axis on q c^2"}},
       {"linear", "d xi_ij/ds = lambda_i (u_j - xi_ij), j = alpha, hdot/U; y = D u + sum_i C_i xi_i"},
       {"nonlinear", "d phi/ds = lambda_phi (w - phi), w = alpha + hdot/U + (1/2 - a) b alphadot/U; "
-                    "y += sum_p P_p phi^p"},
+                    "y += sum_p P_p phi^p; phi_cl with lambda_phi, phi_cm with lambda_phi_cm"},
       {"added_mass", "potential flow (Theodorsen's non-circulatory acceleration terms), not in C, D"}};
   j["section"] = {{"semichord_m", rom.section.semichord},
                   {"elastic_axis", rom.section.elastic_axis},
@@ -209,7 +223,8 @@ void WriteRom(const std::filesystem::path& path, const RomFile& rom) {
   j["linear"] = lin;
   if (p.structure == RomStructure::kNonlinear) {
     nlohmann::json nl;
-    nl["lambda_phi"] = p.lambda_phi;
+    if (p.has_phi_cl()) nl["lambda_phi"] = p.lambda_phi;
+    if (p.has_phi_cm()) nl["lambda_phi_cm"] = p.lambda_phi_cm;
     nl["cl"] = nlohmann::json::object();
     nl["cm"] = nlohmann::json::object();
     for (std::size_t q = 0; q < kRomPowers.size(); ++q) {
@@ -295,8 +310,6 @@ RomFile ReadRom(const std::filesystem::path& path) {
   p.cm_used.assign(kRomPowers.size(), false);
   if (p.structure == RomStructure::kNonlinear) {
     const nlohmann::json& nl = r.Get(j, "nonlinear", "nonlinear");
-    p.lambda_phi = r.Number(nl, "lambda_phi", "nonlinear.lambda_phi");
-    if (!(p.lambda_phi > 0.0)) r.Fail("nonlinear.lambda_phi", fmt::format("{} is not positive", p.lambda_phi));
     for (const char* out : {"cl", "cm"}) {
       const nlohmann::json& terms = r.Get(nl, out, std::string("nonlinear.") + out);
       if (!terms.is_object()) r.Fail(std::string("nonlinear.") + out, "must be an object of terms {\"phi^3\": ...}");
@@ -309,6 +322,19 @@ RomFile ReadRom(const std::filesystem::path& path) {
         (std::string(out) == "cl" ? p.cl_poly : p.cm_poly)[q] = v;
         if (std::string(out) == "cl") p.cl_used[q] = true; else p.cm_used[q] = true;
       }
+    }
+    if (!p.has_phi_cl() && !p.has_phi_cm()) r.Fail("nonlinear", "has no terms: a nonlinear model has at least one");
+    // Format 1 had one lag for both outputs (lambda_phi); format 2 one per output with terms.
+    auto lag = [&](const char* name) {
+      const double l = r.Number(nl, name, std::string("nonlinear.") + name);
+      if (!(l > 0.0)) r.Fail(std::string("nonlinear.") + name, fmt::format("{} is not positive", l));
+      return l;
+    };
+    if (format1) {
+      p.lambda_phi = p.lambda_phi_cm = lag("lambda_phi");
+    } else {
+      if (p.has_phi_cl()) p.lambda_phi = lag("lambda_phi");
+      if (p.has_phi_cm()) p.lambda_phi_cm = lag("lambda_phi_cm");
     }
   }
   const RomParameters as_read = p;
@@ -357,9 +383,13 @@ RomParameters ConvertFormat1(const RomParameters& old, Eigen::MatrixXd* jacobian
     p.c[i].col(2).setZero();
   }
   if (jacobian != nullptr) {
-    // Format 1's packing: log lambda (n), C (6 n: row-major 2 x 3 per pole), D (6), the rest.
-    const int rest = static_cast<int>(p.Pack().size()) - (n + 4 * n + 6);
-    const int n_old = n + 6 * n + 6 + rest, n_new = n + 4 * n + 6 + rest;
+    // Format 1's packing: log lambda (n), C (6 n: row-major 2 x 3 per pole), D (6), then for a
+    // nonlinear model one log lambda_phi (of both outputs) and the terms; format 2 has a log
+    // lambda_phi per output with terms.
+    const bool nl = p.structure == RomStructure::kNonlinear;
+    const int lags_new = (p.has_phi_cl() ? 1 : 0) + (p.has_phi_cm() ? 1 : 0);
+    const int terms = static_cast<int>(p.Pack().size()) - (n + 4 * n + 6) - lags_new;
+    const int n_old = n + 6 * n + 6 + (nl ? 1 : 0) + terms, n_new = n + 4 * n + 6 + lags_new + terms;
     Eigen::MatrixXd& J = *jacobian;
     J.setZero(n_new, n_old);
     for (int i = 0; i < n; ++i) J(i, i) = 1.0;
@@ -380,7 +410,8 @@ RomParameters ConvertFormat1(const RomParameters& old, Eigen::MatrixXd* jacobian
         J(d_new + 3 * r, i) = l * old.c[i](r, 2);
       }
     }
-    for (int q = 0; q < rest; ++q) J(d_new + 6 + q, d_old + 6 + q) = 1.0;
+    for (int q = 0; q < lags_new; ++q) J(d_new + 6 + q, d_old + 6) = 1.0;  // Both from the one lag.
+    for (int q = 0; q < terms; ++q) J(d_new + 6 + lags_new + q, d_old + 6 + (nl ? 1 : 0) + q) = 1.0;
   }
   return p;
 }
@@ -428,7 +459,8 @@ void SimulateReduced(const RomParameters& p, double elastic_axis, const ReducedR
     if (!p.cl_used[q]) clp[q] = 0.0;
     if (!p.cm_used[q]) cmp[q] = 0.0;
   }
-  SimulateReduced<double>(p.lambda, c, p.d, nl, nl ? p.lambda_phi : 1.0, clp, cmp, elastic_axis, r, cl, cm);
+  SimulateReduced<double>(p.lambda, c, p.d, nl, p.has_phi_cl() ? p.lambda_phi : 1.0,
+                          p.has_phi_cm() ? p.lambda_phi_cm : 1.0, clp, cmp, elastic_axis, r, cl, cm);
 }
 
 FrequencyPoint FrequencyResponse(const RomParameters& p, double a, double k) {
@@ -489,9 +521,9 @@ void RomAeroModel::SteadyStates(const Motion& m, double velocity, double* x) con
     x[kRomLagInputs * i] = m.alpha;
     x[kRomLagInputs * i + 1] = m.hdot;
   }
-  if (p_.structure == RomStructure::kNonlinear)
-    x[kRomLagInputs * p_.order()] =
-        velocity > 0.0 ? m.alpha + (m.hdot + (0.5 - s_.elastic_axis) * b * m.alphadot) / velocity : m.alpha;
+  const double w =
+      velocity > 0.0 ? m.alpha + (m.hdot + (0.5 - s_.elastic_axis) * b * m.alphadot) / velocity : m.alpha;
+  for (int k = kRomLagInputs * p_.order(); k < p_.num_states(); ++k) x[k] = w;  // phi_cl, phi_cm.
 }
 
 std::shared_ptr<const RomAeroModel> LoadRomAeroModel(const std::filesystem::path& path,

@@ -34,7 +34,9 @@ void ReportRom(std::ostream& os, const config::Case& c) {
                              m.cm_poly[q]);
     }
     line("separation lag",
-         fmt::format("lambda_phi {:.6g}; {}", m.lambda_phi, terms.empty() ? "no terms" : terms));
+         fmt::format("{}{}{}", m.has_phi_cl() ? fmt::format("lambda_phi {:.6g}; ", m.lambda_phi) : "",
+                     m.has_phi_cm() ? fmt::format("lambda_phi_cm {:.6g}; ", m.lambda_phi_cm) : "",
+                     terms.empty() ? "no terms" : terms));
   }
   line("static lift slope",
        fmt::format("{:.6g} /rad (2 pi = {:.6g})", aero::StaticLiftSlope(m), 2.0 * M_PI));

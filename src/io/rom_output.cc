@@ -14,6 +14,16 @@
 namespace lcokit::io {
 namespace {
 
+// "; separation lag X" (of CL) and "; separation lag of cm Y", those there are; `sign` -1 for
+// poles.
+std::string SeparationLags(const aero::RomParameters& p, double sign) {
+  std::string s;
+  if (p.has_phi_cl()) s += fmt::format("; separation lag {:.4g}", sign * p.lambda_phi);
+  if (p.has_phi_cm()) s += fmt::format("; separation lag of cm {:.4g}", sign * p.lambda_phi_cm);
+  return s;
+}
+
+
 namespace fs = std::filesystem;
 
 double Deg(const std::complex<double>& z) { return std::arg(z) * 180.0 / M_PI; }
@@ -188,7 +198,8 @@ void WriteRomFit(const OutputFolder& out, const rom::RomFitSummary& s, const std
              {"seconds", s.seconds},
              {"static_lift_slope_per_rad", aero::StaticLiftSlope(par)},
              {"poles_reduced", par.lambda},
-             {"lambda_phi", par.structure == aero::RomStructure::kNonlinear ? nlohmann::json(par.lambda_phi) : nlohmann::json(nullptr)},
+             {"lambda_phi", par.has_phi_cl() ? nlohmann::json(par.lambda_phi) : nlohmann::json(nullptr)},
+             {"lambda_phi_cm", par.has_phi_cm() ? nlohmann::json(par.lambda_phi_cm) : nlohmann::json(nullptr)},
              {"parameters", params},
              {"candidates", cands},
              {"records", records},
@@ -215,8 +226,7 @@ void ReportRomFit(std::ostream& os, const rom::RomFitSummary& s, const std::stri
                       Percent(c.holdout_nrmse_cl), Percent(c.holdout_nrmse_cm));
   std::string poles;
   for (double l : p.lambda) poles += fmt::format(" {:.4g}", l);
-  os << fmt::format("  lag poles (reduced):{}{}; static lift slope {:.4g} /rad\n", poles,
-                    p.structure == aero::RomStructure::kNonlinear ? fmt::format("; separation lag {:.4g}", p.lambda_phi) : "",
+  os << fmt::format("  lag poles (reduced):{}{}; static lift slope {:.4g} /rad\n", poles, SeparationLags(p, 1.0),
                     aero::StaticLiftSlope(p));
   for (const rom::RecordError& e : s.records)
     os << fmt::format("  {:<9} {:<32} {:5.1f} m/s  NRMSE cl {:7.3f} %  cm {:7.3f} %\n", e.role, e.name, e.velocity,
@@ -268,7 +278,8 @@ nlohmann::json RomInfoJson(const aero::RomFile& rom, const std::vector<double>& 
   const aero::RomParameters& p = rom.parameters;
   nlohmann::json poles = nlohmann::json::array();
   for (double l : p.lambda) poles.push_back({{"reduced", -l}, {"kind", "lag"}});
-  if (p.structure == aero::RomStructure::kNonlinear) poles.push_back({{"reduced", -p.lambda_phi}, {"kind", "separation lag"}});
+  if (p.has_phi_cl()) poles.push_back({{"reduced", -p.lambda_phi}, {"kind", "separation lag"}});
+  if (p.has_phi_cm()) poles.push_back({{"reduced", -p.lambda_phi_cm}, {"kind", "separation lag of cm"}});
   nlohmann::json fr = nlohmann::json::array();
   for (double k : ks) fr.push_back(ResponseJson(aero::FrequencyResponse(p, rom.section.elastic_axis, k)));
   nlohmann::json terms = nlohmann::json::object();
@@ -300,7 +311,7 @@ void ReportRomInfo(std::ostream& os, const std::string& file, const aero::RomFil
   std::string poles;
   for (double l : p.lambda) poles += fmt::format(" {:.4g}", -l);
   os << "  poles (reduced, per s = U t / b):" << poles
-     << (p.structure == aero::RomStructure::kNonlinear ? fmt::format("; separation lag {:.4g}", -p.lambda_phi) : "") << "\n";
+     << SeparationLags(p, -1.0) << "\n";
   os << fmt::format("  static lift slope {:.4g} /rad\n", aero::StaticLiftSlope(p));
   os << fmt::format("  envelope: |alpha| <= {:.4g} rad, |h| <= {:.4g} b, k {:.4g}-{:.4g}, U {:.4g}-{:.4g} m/s, Re {:.4g}-{:.4g}\n",
                     e.max_alpha, e.max_plunge, e.k_min, e.k_max, e.velocity_min, e.velocity_max, e.reynolds_min, e.reynolds_max);

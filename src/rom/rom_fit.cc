@@ -132,9 +132,12 @@ struct Shape {
     p.cm_poly.assign(aero::kRomPowers.size(), 0.0);
     p.cl_used = cl_used.empty() ? std::vector<bool>(aero::kRomPowers.size(), false) : cl_used;
     p.cm_used = cm_used.empty() ? std::vector<bool>(aero::kRomPowers.size(), false) : cm_used;
-    p.lambda_phi = 1.0;
+    p.lambda_phi = p.lambda_phi_cm = 1.0;
     return p;
   }
+  bool HasPhiCl() const { return Blank().has_phi_cl(); }
+  bool HasPhiCm() const { return Blank().has_phi_cm(); }
+  int Lags() const { return (HasPhiCl() ? 1 : 0) + (HasPhiCm() ? 1 : 0); }
   std::string Terms() const {
     if (structure == RomStructure::kLinear) return "linear";
     auto list = [](const std::vector<bool>& used) {
@@ -176,17 +179,18 @@ struct OutputError {
     for (int row = 0; row < 2; ++row)
       for (int j = 0; j < 3; ++j) d(row, j) = v[k++];
     const bool nl = shape.structure == RomStructure::kNonlinear;
-    T lambda_phi(1.0);
+    T lambda_phi(1.0), lambda_phi_cm(1.0);
     std::vector<T> clp(aero::kRomPowers.size(), T(0.0)), cmp(aero::kRomPowers.size(), T(0.0));
     if (nl) {
-      lambda_phi = exp(v[k++]);
+      if (shape.HasPhiCl()) lambda_phi = exp(v[k++]);
+      if (shape.HasPhiCm()) lambda_phi_cm = exp(v[k++]);
       for (std::size_t q = 0; q < aero::kRomPowers.size(); ++q)
         if (shape.cl_used[q]) clp[q] = v[k++];
       for (std::size_t q = 0; q < aero::kRomPowers.size(); ++q)
         if (shape.cm_used[q]) cmp[q] = v[k++];
     }
     std::vector<T> cl, cm;
-    aero::SimulateReduced<T>(lambda, c, d, nl, lambda_phi, clp, cmp, a, *r, &cl, &cm);
+    aero::SimulateReduced<T>(lambda, c, d, nl, lambda_phi, lambda_phi_cm, clp, cmp, a, *r, &cl, &cm);
     for (std::size_t n = 0; n < cl.size(); ++n) {
       residuals[2 * n] = w_cl * (cl[n] - r->cl[n]);
       residuals[2 * n + 1] = w_cm * (cm[n] - r->cm[n]);
@@ -211,9 +215,11 @@ Solved Refine(const Data& data, const Shape& shape, const RomParameters& start, 
               double tolerance, bool covariance) {
   std::vector<double> v = start.Pack();
   for (int i = 0; i < shape.order; ++i) v[i] = std::clamp(v[i], kLogLambdaMin + 1e-6, kLogLambdaMax - 1e-6);
-  const int lphi_index = (1 + 2 * kLag) * shape.order + 6;  // After log lambda (n), C (2 kLag n) and D (6).
-  if (shape.structure == RomStructure::kNonlinear)
-    v[lphi_index] = std::clamp(v[lphi_index], kLogLambdaMin + 1e-6, kLogLambdaMax - 1e-6);
+  // The log lambda_phi (of CL, of CM: those there are), after log lambda (n), C (2 kLag n) and D (6).
+  const int lphi_index = (1 + 2 * kLag) * shape.order + 6;
+  const int lags = shape.structure == RomStructure::kNonlinear ? shape.Lags() : 0;
+  for (int q = 0; q < lags; ++q)
+    v[lphi_index + q] = std::clamp(v[lphi_index + q], kLogLambdaMin + 1e-6, kLogLambdaMax - 1e-6);
   ceres::Problem problem;
   for (const ReducedRecord& r : data.train) {
     auto* cost = new ceres::DynamicAutoDiffCostFunction<OutputError, 8>(
@@ -226,9 +232,9 @@ Solved Refine(const Data& data, const Shape& shape, const RomParameters& start, 
     problem.SetParameterLowerBound(v.data(), i, kLogLambdaMin);
     problem.SetParameterUpperBound(v.data(), i, kLogLambdaMax);
   }
-  if (shape.structure == RomStructure::kNonlinear) {
-    problem.SetParameterLowerBound(v.data(), lphi_index, kLogLambdaMin);
-    problem.SetParameterUpperBound(v.data(), lphi_index, kLogLambdaMax);
+  for (int q = 0; q < lags; ++q) {
+    problem.SetParameterLowerBound(v.data(), lphi_index + q, kLogLambdaMin);
+    problem.SetParameterUpperBound(v.data(), lphi_index + q, kLogLambdaMax);
   }
   ceres::Solver::Options o;
   o.linear_solver_type = ceres::DENSE_QR;
@@ -292,7 +298,8 @@ Regression Accumulate(const std::vector<Eigen::MatrixXd>& phis, const std::vecto
 // Solves the sub-problem of columns `cols` (separately for CL and CM: `cl_cols`, `cm_cols`);
 // returns the scaled cost and the coefficients (zero outside the columns).
 double SolveSubset(const Regression& reg, const std::vector<int>& cl_cols, const std::vector<int>& cm_cols,
-                   double w_cl, double w_cm, Eigen::VectorXd* beta_cl, Eigen::VectorXd* beta_cm) {
+                   double w_cl, double w_cm, Eigen::VectorXd* beta_cl, Eigen::VectorXd* beta_cm,
+                   double* cost_cl = nullptr, double* cost_cm = nullptr) {
   auto solve = [&](const std::vector<int>& cols, const Eigen::VectorXd& g, double yy, Eigen::VectorXd* beta) {
     const int n = static_cast<int>(cols.size());
     Eigen::MatrixXd a(n, n);
@@ -310,6 +317,8 @@ double SolveSubset(const Regression& reg, const std::vector<int>& cl_cols, const
   };
   const double rss_cl = solve(cl_cols, reg.g_cl, reg.yy_cl, beta_cl);
   const double rss_cm = solve(cm_cols, reg.g_cm, reg.yy_cm, beta_cm);
+  if (cost_cl != nullptr) *cost_cl = 0.5 * w_cl * w_cl * rss_cl;
+  if (cost_cm != nullptr) *cost_cm = 0.5 * w_cm * w_cm * rss_cm;
   return 0.5 * (w_cl * w_cl * rss_cl + w_cm * w_cm * rss_cm);
 }
 
@@ -321,7 +330,7 @@ std::vector<double> PoleGrid() {
 }
 
 RomParameters ProjectedOptimum(const Data& data, const Shape& shape, const std::vector<double>& lambda0,
-                               double lambda_phi0);
+                               double lambda_phi0, double lambda_phi_cm0);
 
 // The best pole set of `order` on the grid by variable projection, refined off the grid.
 RomParameters LinearStart(const Data& data, int order) {
@@ -374,26 +383,31 @@ RomParameters LinearStart(const Data& data, int order) {
   shape.order = order;
   std::vector<double> lambda;
   for (int g : best) lambda.push_back(grid[g]);
-  return ProjectedOptimum(data, shape, lambda, 1.0);
+  return ProjectedOptimum(data, shape, lambda, 1.0, 1.0);
 }
 
-// The model of `shape` with poles `lambda` (and `lambda_phi`) whose C, D and polynomial
-// coefficients are the linear least-squares optimum of the simulation error (variable
-// projection); *cost its scaled cost.
+// The model of `shape` with poles `lambda` (and the separation lags `lambda_phi` of CL and
+// `lambda_phi_cm` of CM) whose C, D and polynomial coefficients are the linear least-squares
+// optimum of the simulation error (variable projection); *cost its scaled cost.
 RomParameters Projected(const Data& data, const Shape& shape, const std::vector<double>& lambda, double lambda_phi,
-                        double* cost) {
+                        double lambda_phi_cm, double* cost, double* cost_cl = nullptr, double* cost_cm = nullptr) {
   const int order = static_cast<int>(lambda.size());
   const int np = static_cast<int>(aero::kRomPowers.size());
   const bool nl = shape.structure == RomStructure::kNonlinear;
   std::vector<Eigen::MatrixXd> phis;
   for (const ReducedRecord& r : data.train) {
     const int nlin = 3 + kLag * order;
-    Eigen::MatrixXd phi(r.u.size(), nlin + (nl ? np : 0));
+    // Columns: u, the lags, then the powers of phi_cl and of phi_cm.
+    Eigen::MatrixXd phi(r.u.size(), nlin + (nl ? 2 * np : 0));
     for (std::size_t k = 0; k < r.u.size(); ++k) phi.block<1, 3>(k, 0) = r.u[k].transpose();
     for (int i = 0; i < order; ++i) phi.middleCols(3 + kLag * i, kLag) = LagStates(lambda[i], r);
     if (nl) {
       const Eigen::VectorXd f = PhiSeries(lambda_phi, data.a, r);
-      for (int q = 0; q < np; ++q) phi.col(nlin + q) = f.array().pow(aero::kRomPowers[q]).matrix();
+      const Eigen::VectorXd fm = lambda_phi_cm == lambda_phi ? f : PhiSeries(lambda_phi_cm, data.a, r);
+      for (int q = 0; q < np; ++q) {
+        phi.col(nlin + q) = f.array().pow(aero::kRomPowers[q]).matrix();
+        phi.col(nlin + np + q) = fm.array().pow(aero::kRomPowers[q]).matrix();
+      }
     }
     phis.push_back(std::move(phi));
   }
@@ -404,40 +418,52 @@ RomParameters Projected(const Data& data, const Shape& shape, const std::vector<
   std::vector<int> cl_cols = lin_cols, cm_cols = lin_cols;
   for (int q = 0; nl && q < np; ++q) {
     if (shape.cl_used[q]) cl_cols.push_back(nlin + q);
-    if (shape.cm_used[q]) cm_cols.push_back(nlin + q);
+    if (shape.cm_used[q]) cm_cols.push_back(nlin + np + q);
   }
   Eigen::VectorXd bcl, bcm;
-  *cost = SolveSubset(reg, cl_cols, cm_cols, data.w_cl, data.w_cm, &bcl, &bcm);
+  *cost = SolveSubset(reg, cl_cols, cm_cols, data.w_cl, data.w_cm, &bcl, &bcm, cost_cl, cost_cm);
   RomParameters p = shape.Blank();
   p.lambda = lambda;
   p.lambda_phi = nl ? lambda_phi : 1.0;
+  p.lambda_phi_cm = nl ? lambda_phi_cm : 1.0;
   for (int j = 0; j < 3; ++j) p.d(0, j) = bcl[j], p.d(1, j) = bcm[j];
   for (int i = 0; i < order; ++i)
     for (int j = 0; j < kLag; ++j) p.c[i](0, j) = bcl[3 + kLag * i + j], p.c[i](1, j) = bcm[3 + kLag * i + j];
-  for (int q = 0; nl && q < np; ++q) p.cl_poly[q] = bcl[nlin + q], p.cm_poly[q] = bcm[nlin + q];
+  for (int q = 0; nl && q < np; ++q) p.cl_poly[q] = bcl[nlin + q], p.cm_poly[q] = bcm[nlin + np + q];
   return p;
 }
 
 // Variable projection over the log-poles (and log lambda_phi), derivative-free (NLopt BOBYQA):
 // the few nonlinear parameters of the model, every other one by least squares.
 RomParameters ProjectedOptimum(const Data& data, const Shape& shape, const std::vector<double>& lambda0,
-                               double lambda_phi0) {
+                               double lambda_phi0, double lambda_phi_cm0) {
   const bool nl = shape.structure == RomStructure::kNonlinear;
-  const int n = static_cast<int>(lambda0.size()) + (nl ? 1 : 0);
+  const bool lcl = nl && shape.HasPhiCl(), lcm = nl && shape.HasPhiCm();
+  const int n = static_cast<int>(lambda0.size()) + (lcl ? 1 : 0) + (lcm ? 1 : 0);
   std::vector<double> x;
   for (double l : lambda0) x.push_back(std::log(l));
-  if (nl) x.push_back(std::log(lambda_phi0));
+  if (lcl) x.push_back(std::log(lambda_phi0));
+  if (lcm) x.push_back(std::log(lambda_phi_cm0));
+  // The separation lags of x (1.0 for an output without terms).
+  auto lags_of = [lcl, lcm, m = lambda0.size()](const std::vector<double>& v) {
+    std::size_t k = m;
+    const double a = lcl ? std::exp(v[k++]) : 1.0;
+    const double b = lcm ? std::exp(v[k++]) : 1.0;
+    return std::pair{a, b};
+  };
   struct Context {
     const Data* data;
     const Shape* shape;
     int order;
-  } ctx{&data, &shape, static_cast<int>(lambda0.size())};
+    std::function<std::pair<double, double>(const std::vector<double>&)> lags;
+  } ctx{&data, &shape, static_cast<int>(lambda0.size()), lags_of};
   auto f = [](const std::vector<double>& v, std::vector<double>&, void* c) -> double {
     const Context& k = *static_cast<const Context*>(c);
     std::vector<double> l(k.order);
     for (int i = 0; i < k.order; ++i) l[i] = std::exp(v[i]);
+    const auto [lphi, lphim] = k.lags(v);
     double cost;
-    Projected(*k.data, *k.shape, l, v.size() > static_cast<std::size_t>(k.order) ? std::exp(v.back()) : 1.0, &cost);
+    Projected(*k.data, *k.shape, l, lphi, lphim, &cost);
     return cost;
   };
   nlopt::opt opt(nlopt::LN_BOBYQA, n);
@@ -457,21 +483,23 @@ RomParameters ProjectedOptimum(const Data& data, const Shape& shape, const std::
   }
   std::vector<double> l(lambda0.size());
   for (std::size_t i = 0; i < l.size(); ++i) l[i] = std::exp(x[i]);
+  const auto [lphi, lphim] = lags_of(x);
   double cost;
-  return Projected(data, shape, l, nl ? std::exp(x.back()) : 1.0, &cost);
+  return Projected(data, shape, l, lphi, lphim, &cost);
 }
 
-// The nonlinear start: the linear model's poles, lambda_phi the best of a grid, then both by
-// variable projection.
+// The nonlinear start: the linear model's poles, each separation lag the best of a grid (CL's
+// and CM's least squares are separate given the lags), then all by variable projection.
 RomParameters NonlinearStart(const Data& data, const RomParameters& linear, const Shape& shape) {
-  double best_cost = std::numeric_limits<double>::infinity(), best_lphi = 1.0;
+  double best_cl = std::numeric_limits<double>::infinity(), best_cm = best_cl, lphi = 1.0, lphim = 1.0;
   for (int gi = 0; gi < 12; ++gi) {
-    const double lphi = 0.02 * std::pow(250.0, gi / 11.0);  // 0.02 .. 5
-    double c;
-    Projected(data, shape, linear.lambda, lphi, &c);
-    if (c < best_cost) best_cost = c, best_lphi = lphi;
+    const double l = 0.02 * std::pow(250.0, gi / 11.0);  // 0.02 .. 5
+    double cost, cl, cm;
+    Projected(data, shape, linear.lambda, l, l, &cost, &cl, &cm);
+    if (cl < best_cl) best_cl = cl, lphi = l;
+    if (cm < best_cm) best_cm = cm, lphim = l;
   }
-  return ProjectedOptimum(data, shape, linear.lambda, best_lphi);
+  return ProjectedOptimum(data, shape, linear.lambda, lphi, lphim);
 }
 
 // Mean per-record NRMSE of the whole coefficients.

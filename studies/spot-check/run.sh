@@ -2,7 +2,9 @@
 # Spot checks of the NATA bifurcation diagrams with the RANS-coupled solver (SA on the seed grid)
 # (studies/spot-check/RESULTS.md): the branches of the Jones-Wagner model, of the SA ROM and of
 # the quasi-steady model, 10-24 m/s, then RANS-coupled runs started on their predicted cycles.
-# Usage: studies/spot-check/run.sh [NAME ...]   NAME: rom18 rom-fold rom-top jw18 jw-fold jw-top qs-fold (default all)
+# Usage: studies/spot-check/run.sh [NAME ...]   NAME: rom18 rom-fold rom-top jw18 jw-fold jw-top qs-fold
+#   (default all of those: the ROM of studies/rom section 2), rom8-fold (the fold of the ROM of
+#   studies/rom section 8; branch-rom8, cached), rom9-fold (of the shipped ROM, section 9)
 # One flow-solver thread per check (OMP_NUM_THREADS=1); each check writes out/NAME/.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -17,7 +19,7 @@ branch() {  # branch NAME AERO
   [ -f "$out/branch-$1/branch.json" ] || "$lco" branch models/nata.toml --from 10 --to 24 --aero "$2" --no-plots \
     --out "$out/branch-$1" >"$out/branch-$1.out" 2>&1
 }
-branch rom rom:models/nata-sa.rom.json
+branch rom rom:models/nata-sa.rom.json  # Cached: the ROM of the first checks (see RESULTS.md).
 branch jw theodorsen
 branch qs quasi-steady
 for name in "${names[@]}"; do
@@ -29,6 +31,8 @@ for name in "${names[@]}"; do
     rom-top) args=("$out/branch-rom" --at 24) ;;
     jw-top) args=("$out/branch-jw" --at 24) ;;
     jw-fold) args=("$out/branch-jw" --points fold) ;;
+    rom8-fold) branch rom8 rom:models/nata-sa.rom.json; args=("$out/branch-rom8" --points fold) ;;
+    rom9-fold) branch rom9 rom:models/nata-sa.rom.json; args=("$out/branch-rom9" --points fold) ;;
     *) echo "unknown check $name" >&2; exit 2 ;;
   esac
   resume=()

@@ -73,13 +73,15 @@ inline aero::RomFile JonesWagnerRom(double elastic_axis, double semichord = 0.10
   return rom;
 }
 
-// The same with a separation lag (lambda_phi = 0.2) and odd terms: CL -4 phi^3, CM +0.8 phi^3
-// -6 phi^5 (lift falling off with the lagged angle; a nonzero phi^5 term in the moment).
+// The same with separation lags (lambda_phi = 0.2 of CL, lambda_phi_cm = 0.35 of CM) and odd
+// terms: CL -4 phi_cl^3, CM +0.8 phi_cm^3 -6 phi_cm^5 (lift falling off with the lagged angle; a
+// nonzero phi^5 term in the moment).
 inline aero::RomFile NonlinearRom(double elastic_axis, double semichord = 0.1064) {
   aero::RomFile rom = JonesWagnerRom(elastic_axis, semichord);
   aero::RomParameters& p = rom.parameters;
   p.structure = aero::RomStructure::kNonlinear;
   p.lambda_phi = 0.2;
+  p.lambda_phi_cm = 0.35;
   p.cl_poly = {-4.0, 0.0};
   p.cl_used = {true, false};
   p.cm_poly = {0.8, -6.0};

@@ -182,10 +182,10 @@ TEST(RomAeroModel, ExactJacobianOfTheLinearRomMatchesCentralDifferences) {
 
 TEST(RomAeroModel, ExactJacobianOfTheNonlinearRomMatchesCentralDifferences) {
   const RomAeroModel model(NonlinearRom(kA), NataSection(), "rom:nl");
-  ASSERT_EQ(model.num_states(), 5);
+  ASSERT_EQ(model.num_states(), 6);  // 2 per pole, phi_cl, phi_cm.
   // The nonlinear terms are there: the loads differ from the linear ROM's at phi = 0.3.
   const RomAeroModel linear(JonesWagnerRom(kA), NataSection(), "rom:lin");
-  double x[5] = {0.3, 0.0, 0.3, 0.0, 0.3}, xdot[5];
+  double x[6] = {0.3, 0.0, 0.3, 0.0, 0.3, 0.3}, xdot[6];
   Loads nl, lin;
   model.Evaluate(Motion{0.0, 0.3, 0.0, 0.0}, 18.0, x, &nl, xdot);
   linear.Evaluate(Motion{0.0, 0.3, 0.0, 0.0}, 18.0, x, &lin, xdot);
@@ -218,6 +218,7 @@ void ExpectSameRom(const RomFile& a, const RomFile& b) {
   ASSERT_EQ(p.c.size(), q.c.size());
   for (std::size_t i = 0; i < p.c.size(); ++i) EXPECT_EQ(p.c[i], q.c[i]) << "C_" << i + 1;
   EXPECT_EQ(p.lambda_phi, q.lambda_phi);
+  EXPECT_EQ(p.lambda_phi_cm, q.lambda_phi_cm);
   EXPECT_EQ(p.cl_poly, q.cl_poly);
   EXPECT_EQ(p.cm_poly, q.cm_poly);
   EXPECT_EQ(p.cl_used, q.cl_used);
@@ -255,6 +256,7 @@ RomFile OddRom(bool nonlinear) {
   p.d(1, 2) += std::sqrt(2.0) * 1e-9;
   if (nonlinear) {
     p.lambda_phi = std::exp(-1.0 / 3.0);
+    p.lambda_phi_cm = std::exp(-1.0 / 7.0);
     p.cm_poly[1] = -6.0 - 1.0 / 3.0;
   }
   const int n = static_cast<int>(p.Pack().size());
@@ -309,6 +311,7 @@ TEST(RomFile, FormatOneIsReadAsTheSameModelWithItsCovarianceMapped) {
   RomFile old = OddRom(true);
   RomParameters& p = old.parameters;
   for (auto& c : p.c) c.col(2) << r(rng), r(rng);  // Pitch-rate lags, as format 1 fitted them.
+  p.lambda_phi_cm = p.lambda_phi;                  // Format 1: one separation lag.
   // Format 1's packing: log lambda, C (six per pole), D, log lambda_phi, the used terms.
   std::vector<double> packed;
   for (double l : p.lambda) packed.push_back(std::log(l));
@@ -339,6 +342,7 @@ TEST(RomFile, FormatOneIsReadAsTheSameModelWithItsCovarianceMapped) {
   nlohmann::json j = nlohmann::json::parse(in);
   in.close();
   j["format"] = 1;
+  j["nonlinear"].erase("lambda_phi_cm");
   j["linear"]["c"] = nlohmann::json::array();
   for (const auto& c : p.c)
     j["linear"]["c"].push_back({{c(0, 0), c(0, 1), c(0, 2)}, {c(1, 0), c(1, 1), c(1, 2)}});
@@ -352,7 +356,8 @@ TEST(RomFile, FormatOneIsReadAsTheSameModelWithItsCovarianceMapped) {
   std::ofstream(file) << j.dump(1);
   const RomFile back = ReadRom(file);
   EXPECT_EQ(back.format, 2);
-  EXPECT_EQ(back.parameters.num_states(), 2 * 3 + 1);
+  EXPECT_EQ(back.parameters.num_states(), 2 * 3 + 2);
+  EXPECT_EQ(back.parameters.lambda_phi_cm, p.lambda_phi);
   for (const auto& c : back.parameters.c) EXPECT_TRUE(c.col(2).isZero(0.0));
   for (double k : {0.01, 0.1, 0.45, 2.0}) {
     const FrequencyPoint a = FrequencyResponse(p, kA, k), b = FrequencyResponse(back.parameters, kA, k);
@@ -374,7 +379,7 @@ TEST(RomFile, FormatOneIsReadAsTheSameModelWithItsCovarianceMapped) {
         for (int jj = 0; jj < 3; ++jj) c(i, jj) = v[k++];
     for (int i = 0; i < 2; ++i)
       for (int jj = 0; jj < 3; ++jj) q.d(i, jj) = v[k++];
-    q.lambda_phi = std::exp(v[k++]);
+    q.lambda_phi = q.lambda_phi_cm = std::exp(v[k++]);
     for (std::size_t m = 0; m < kRomPowers.size(); ++m)
       if (q.cl_used[m]) q.cl_poly[m] = v[k++];
     for (std::size_t m = 0; m < kRomPowers.size(); ++m)
@@ -513,6 +518,11 @@ INSTANTIATE_TEST_SUITE_P(
                    true,
                    [](nlohmann::json& j) { j["nonlinear"].erase("lambda_phi"); },
                    "nonlinear.lambda_phi",
+                   {"missing"}},
+        BadRomCase{"MissingLambdaPhiOfTheMoment",
+                   true,
+                   [](nlohmann::json& j) { j["nonlinear"].erase("lambda_phi_cm"); },
+                   "nonlinear.lambda_phi_cm",
                    {"missing"}},
         BadRomCase{"NegativeLambdaPhi",
                    true,

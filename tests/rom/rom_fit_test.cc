@@ -155,6 +155,7 @@ TEST(RomFit, PlantedNonlinearTermIsRecoveredAndChosen) {
   RomParameters truth = PlantedLinear();
   truth.structure = RomStructure::kNonlinear;
   truth.lambda_phi = 0.3;
+  truth.lambda_phi_cm = 0.8;  // The moment's separation lags the downwash less.
   truth.cl_poly = {-9.0, 0.0};
   truth.cm_poly = {0.6, 0.0};
   truth.cl_used = {true, false};
@@ -177,6 +178,7 @@ TEST(RomFit, PlantedNonlinearTermIsRecoveredAndChosen) {
   ASSERT_EQ(p.structure, RomStructure::kNonlinear);
   EXPECT_EQ(s.rom.metrics.value("terms", ""), "cl: phi^3; cm: phi^3");
   EXPECT_NEAR(p.lambda_phi, 0.3, 0.02 * 0.3);
+  EXPECT_NEAR(p.lambda_phi_cm, 0.8, 0.05 * 0.8);
   EXPECT_NEAR(p.cl_poly[0], -9.0, 0.02 * 9.0);
   EXPECT_NEAR(p.cm_poly[0], 0.6, 0.03 * 0.6);
   for (const RecordError& e : s.records) EXPECT_LT(e.nrmse_cl, 0.005) << e.name;

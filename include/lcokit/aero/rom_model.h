@@ -19,12 +19,16 @@
 //   mismatch between a record's alpha and alpha' a hundredfold. ReadRom converts such a file
 //   exactly.) In memory C_i is 2 x 3 with a zero third column, so that it multiplies u.
 //
-//   Nonlinear part (structure "nonlinear"): the separation lag. A state phi follows the
+//   Nonlinear part (structure "nonlinear"): the separation lags. A state phi follows the
 //   three-quarter-chord downwash angle w = alpha + h'/U + (1/2 - a) b alpha'/U with its own time
 //   constant 1/lambda_phi,
 //     d phi / ds = lambda_phi (w - phi),
 //   and the loads carry odd polynomial terms of it, chosen from the library {phi^3, phi^5} per
-//   output by the fit: y = y_lin + sum_p P_p phi^p. A Wiener model with its own lag: a static
+//   output by the fit: y = y_lin + sum_p P_p phi^p. Each output that has terms has its own phi
+//   (phi_cl with lambda_phi, phi_cm with lambda_phi_cm): the moment's nonlinearity lags the
+//   downwash otherwise than the lift's does (Beddoes-Leishman's separation point and centre of
+//   pressure have their own time constants), and with one shared lag the fit could not serve
+//   both (studies/rom/RESULTS.md, section 9). A Wiener model with its own lags: a static
 //   nonlinearity of a lagged angle (the lift slope falling off towards stall, the moment's
 //   nonlinearity), whose lag opens the CL-alpha loop as separation does. The state dynamics stay
 //   linear and stable, the nonlinearity is bounded in the state, so every fitted model is
@@ -67,18 +71,22 @@ struct RomParameters {
   std::vector<double> lambda;  // Lag poles (reduced), > 0.
   Eigen::Matrix<double, 2, 3> d = Eigen::Matrix<double, 2, 3>::Zero();
   std::vector<Eigen::Matrix<double, 2, 3>> c;  // One per pole; the third column (pitch rate) zero.
-  // Nonlinear part (structure kNonlinear).
-  double lambda_phi = 0.0;
+  // Nonlinear part (structure kNonlinear): the lags of phi_cl (if CL has terms) and phi_cm (if
+  // CM has terms).
+  double lambda_phi = 0.0, lambda_phi_cm = 0.0;
   // cl_poly[p], cm_poly[p]: the coefficient of phi^kRomPowers[p]; cl_used[p], cm_used[p]: whether
   // the term is in the model.
   std::vector<double> cl_poly, cm_poly;
   std::vector<bool> cl_used, cm_used;
 
   int order() const { return static_cast<int>(lambda.size()); }
-  // States: kRomLagInputs per pole, then phi.
-  int num_states() const { return kRomLagInputs * order() + (structure == RomStructure::kNonlinear ? 1 : 0); }
-  // The free parameters as the fit sees them (log of the poles, then C, D, log lambda_phi and the
-  // used polynomial coefficients), and back.
+  // Whether CL (CM) has nonlinear terms, so a phi_cl (phi_cm) state.
+  bool has_phi_cl() const;
+  bool has_phi_cm() const;
+  // States: kRomLagInputs per pole, then phi_cl and phi_cm (those there are).
+  int num_states() const { return kRomLagInputs * order() + (has_phi_cl() ? 1 : 0) + (has_phi_cm() ? 1 : 0); }
+  // The free parameters as the fit sees them (log of the poles, then C, D, log lambda_phi and log
+  // lambda_phi_cm (those there are) and the used polynomial coefficients), and back.
   std::vector<double> Pack() const;
   void Unpack(const std::vector<double>& packed);
   std::vector<std::string> PackedNames() const;
@@ -163,7 +171,7 @@ void AddedMassCoefficients(double hddot, double alphaddot, double velocity, doub
 template <typename T>
 void SimulateReduced(const std::vector<T>& lambda, const std::vector<Eigen::Matrix<T, 2, 3>>& c,
                      const Eigen::Matrix<T, 2, 3>& d, bool nonlinear, const T& lambda_phi,
-                     const std::vector<T>& cl_poly, const std::vector<T>& cm_poly,
+                     const T& lambda_phi_cm, const std::vector<T>& cl_poly, const std::vector<T>& cm_poly,
                      double elastic_axis, const ReducedRecord& r, std::vector<T>* cl,
                      std::vector<T>* cm);
 
@@ -185,7 +193,7 @@ double StaticLiftSlope(const RomParameters& p);
 
 // The ROM as an AeroModel of a section: loads L0 = rho U^2 b span CL, M0 = 2 rho U^2 b^2 span CM,
 // the added mass of potential flow. States (physical time): per pole xi_i1 (rad) and xi_i2 (m/s,
-// scaled by U so that U = 0 is regular), then phi (rad).
+// scaled by U so that U = 0 is regular), then phi_cl and phi_cm (rad; those there are).
 class RomAeroModel final : public TemplatedAeroModel<RomAeroModel> {
  public:
   // `section`: the case's (its semichord, elastic axis, span and density). The ROM's elastic

@@ -56,7 +56,7 @@ LagStep<T> MakeLagStep(const T& lambda, double ds) {
 template <typename T>
 void SimulateReduced(const std::vector<T>& lambda, const std::vector<Eigen::Matrix<T, 2, 3>>& c,
                      const Eigen::Matrix<T, 2, 3>& d, bool nonlinear, const T& lambda_phi,
-                     const std::vector<T>& cl_poly, const std::vector<T>& cm_poly,
+                     const T& lambda_phi_cm, const std::vector<T>& cl_poly, const std::vector<T>& cm_poly,
                      double elastic_axis, const ReducedRecord& r, std::vector<T>* cl,
                      std::vector<T>* cm) {
   const std::size_t n = r.u.size();
@@ -66,8 +66,8 @@ void SimulateReduced(const std::vector<T>& lambda, const std::vector<Eigen::Matr
   if (n == 0) return;
   std::vector<internal::LagStep<T>> steps;
   for (int i = 0; i < order; ++i) steps.push_back(internal::MakeLagStep(lambda[i], r.ds));
-  internal::LagStep<T> phi_step{};
-  if (nonlinear) phi_step = internal::MakeLagStep(lambda_phi, r.ds);
+  internal::LagStep<T> phi_step{}, phim_step{};
+  if (nonlinear) phi_step = internal::MakeLagStep(lambda_phi, r.ds), phim_step = internal::MakeLagStep(lambda_phi_cm, r.ds);
   const double wa = 0.5 - elastic_axis;
   auto downwash = [&](const Eigen::Vector3d& u) { return u[0] + u[1] + wa * u[2]; };
   // Steady state at the first sample.
@@ -76,7 +76,7 @@ void SimulateReduced(const std::vector<T>& lambda, const std::vector<Eigen::Matr
     xi[i] = r.u[0].cast<T>();
     xi[i][2] = T(0.0);  // No pitch-rate lag (C_i's third column is zero).
   }
-  T phi = T(downwash(r.u[0]));
+  T phi = T(downwash(r.u[0])), phim = phi;
   for (std::size_t k = 0; k < n; ++k) {
     if (k > 0) {
       const Eigen::Vector3d& u0 = r.u[k - 1];
@@ -89,19 +89,21 @@ void SimulateReduced(const std::vector<T>& lambda, const std::vector<Eigen::Matr
           xi[i][j] = s.e * xi[i][j] + s.w00 * u0[j] + s.w10 * du0[j] + s.w01 * u1[j] + s.w11 * du1[j];
       }
       if (nonlinear) {
+        const double w0 = downwash(u0), w0s = downwash(du0), w1 = downwash(u1), w1s = downwash(du1);
         const internal::LagStep<T>& s = phi_step;
-        phi = s.e * phi + s.w00 * downwash(u0) + s.w10 * downwash(du0) + s.w01 * downwash(u1) +
-              s.w11 * downwash(du1);
+        phi = s.e * phi + s.w00 * w0 + s.w10 * w0s + s.w01 * w1 + s.w11 * w1s;
+        const internal::LagStep<T>& m = phim_step;
+        phim = m.e * phim + m.w00 * w0 + m.w10 * w0s + m.w01 * w1 + m.w11 * w1s;
       }
     }
     Eigen::Matrix<T, 2, 1> y = d * r.u[k].cast<T>();
     for (int i = 0; i < order; ++i) y += c[i] * xi[i];
     if (nonlinear) {
       for (std::size_t p = 0; p < kRomPowers.size(); ++p) {
-        T power = phi;
-        for (int e = 1; e < kRomPowers[p]; ++e) power *= phi;
+        T power = phi, power_m = phim;
+        for (int e = 1; e < kRomPowers[p]; ++e) power *= phi, power_m *= phim;
         y[0] += cl_poly[p] * power;
-        y[1] += cm_poly[p] * power;
+        y[1] += cm_poly[p] * power_m;
       }
     }
     (*cl)[k] = y[0];
@@ -132,17 +134,24 @@ void RomAeroModel::Compute(const T* z, T* out) const {
     out[2 + kRomLagInputs * i] = rate * li * (alpha - x1);
     out[3 + kRomLagInputs * i] = rate * li * (hdot - x2);
   }
-  if (p_.structure == RomStructure::kNonlinear) {
-    const T& phi = x[kRomLagInputs * order];
+  // The separation lags: phi_cl, then phi_cm (those there are).
+  int k = kRomLagInputs * order;
+  const T uw = u * alpha + hdot + (0.5 - a) * b * alphadot;  // U times the downwash angle.
+  for (int out_index = 0; out_index < 2; ++out_index) {
+    const bool there = out_index == 0 ? p_.has_phi_cl() : p_.has_phi_cm();
+    if (!there) continue;
+    const T& phi = x[k];
+    const std::vector<double>& poly = out_index == 0 ? p_.cl_poly : p_.cm_poly;
+    const std::vector<bool>& used = out_index == 0 ? p_.cl_used : p_.cm_used;
+    T& load = out_index == 0 ? cl2 : cm2;
     for (std::size_t p = 0; p < kRomPowers.size(); ++p) {
-      if (!p_.cl_used[p] && !p_.cm_used[p]) continue;
+      if (!used[p]) continue;
       T power = phi;
       for (int e = 1; e < kRomPowers[p]; ++e) power *= phi;
-      if (p_.cl_used[p]) cl2 += u * u * p_.cl_poly[p] * power;
-      if (p_.cm_used[p]) cm2 += u * u * p_.cm_poly[p] * power;
+      load += u * u * poly[p] * power;
     }
-    out[2 + kRomLagInputs * order] =
-        (p_.lambda_phi / b) * (u * alpha + hdot + (0.5 - a) * b * alphadot - u * phi);
+    out[2 + k] = ((out_index == 0 ? p_.lambda_phi : p_.lambda_phi_cm) / b) * (uw - u * phi);
+    ++k;
   }
   const double lift_scale = s_.density * b * s_.span;
   out[0] = lift_scale * cl2;
