@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <iostream>
+#include <sstream>
 
 #include "cli_internal.h"
 #include "lcokit/config/case_family.h"
@@ -47,10 +48,20 @@ int CommandBranch(const BranchFlags& f) {
     spot.no_plots = f.march.no_plots;
     spot.out = (std::filesystem::path(f.out) / "spot-check").string();
     if (f.parameter != "flow.velocity") throw InputError("--spot-check", "spot checks need a branch in flow.velocity");
+    // The flags checked now, before the branch is computed (the points' velocities are checked
+    // against the branch afterwards): a misspelt point is not found after a minute of work.
     spot::SpotCheckOptions o = spot.options;
     o.points = {};
-    o.at = {0.0};  // Validate the flags; the points are checked on the branch.
-    o.Validate();
+    std::stringstream words(f.spot_points);
+    for (std::string w; std::getline(words, w, ',');)
+      if (!w.empty()) o.points.push_back(w);
+    try {
+      o.at = f.spot_at.empty() ? std::vector<double>{} : ParseNumberList(f.spot_at, "--spot-at", "a velocity in m/s", 1e4);
+      o.Validate();
+    } catch (const InputError& e) {
+      const std::string flag = e.where() == "--points" ? "--spot-check" : e.where() == "--at" ? "--spot-at" : e.where();
+      throw InputError(flag, e.complaint());
+    }
   }
   const io::OutputFolder out = io::OutputFolder::Prepare(f.out, io::CommandLine());
   PrintWarnings(c);

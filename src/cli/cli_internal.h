@@ -46,6 +46,10 @@ using config::CaseFingerprint;  // What fixes the result of a run from a case (c
 
 // Text the user gives: "-4,0,4", "-4:16:2" (from:to:step, inclusive) or a mix "-4:4:2,6,8".
 std::vector<double> ParseAlphaList(const std::string& text);
+// The same list grammar for another flag: InputError(flag, "\"X\" in \"TEXT\" is not WHAT") for
+// an entry that is not a number of magnitude at most max_abs.
+std::vector<double> ParseNumberList(const std::string& text, const std::string& flag, const std::string& what,
+                                    double max_abs);
 // from, from + step, ..., to (inclusive within 1e-9 step).
 std::vector<double> VelocityList(double from, double to, double step);
 // The whole contents of a file (InputError naming it if it cannot be read).

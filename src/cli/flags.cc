@@ -74,6 +74,11 @@ config::Case LoadCfdCase(const std::string& path, const std::vector<std::string>
 }
 
 std::vector<double> ParseAlphaList(const std::string& text) {
+  return ParseNumberList(text, "--alpha", "an angle in degrees within [-90, 90]", 90.0);
+}
+
+std::vector<double> ParseNumberList(const std::string& text, const std::string& flag, const std::string& what,
+                                    double max_abs) {
   std::vector<double> out;
   std::stringstream ss(text);
   std::string item;
@@ -85,15 +90,13 @@ std::vector<double> ParseAlphaList(const std::string& text) {
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used != s.size() || !std::isfinite(v) || std::abs(v) > 90.0) {
-      throw InputError(
-          "--alpha",
-          fmt::format("\"{}\" in \"{}\" is not an angle in degrees within [-90, 90]", s, text));
+    if (used != s.size() || !std::isfinite(v) || std::abs(v) > max_abs) {
+      throw InputError(flag, fmt::format("\"{}\" in \"{}\" is not {}", s, text, what));
     }
     return v;
   };
   while (std::getline(ss, item, ',')) {
-    if (item.empty()) throw InputError("--alpha", fmt::format("\"{}\" has an empty entry", text));
+    if (item.empty()) throw InputError(flag, fmt::format("\"{}\" has an empty entry", text));
     const auto c1 = item.find(':');
     if (c1 == std::string::npos) {
       out.push_back(number(item));
@@ -101,17 +104,15 @@ std::vector<double> ParseAlphaList(const std::string& text) {
     }
     const auto c2 = item.find(':', c1 + 1);
     if (c2 == std::string::npos)
-      throw InputError("--alpha", fmt::format("\"{}\": a range is from:to:step", item));
+      throw InputError(flag, fmt::format("\"{}\": a range is from:to:step", item));
     const double a = number(item.substr(0, c1)), b = number(item.substr(c1 + 1, c2 - c1 - 1)),
                  h = number(item.substr(c2 + 1));
     if (!(h > 0.0) || b < a || (b - a) / h > 1000) {
-      throw InputError(
-          "--alpha",
-          fmt::format("\"{}\": need from <= to and a positive step (at most 1000 angles)", item));
+      throw InputError(flag, fmt::format("\"{}\": need from <= to and a positive step (at most 1000 values)", item));
     }
     for (int k = 0; a + k * h <= b + 1e-9 * h; ++k) out.push_back(a + k * h);
   }
-  if (out.empty()) throw InputError("--alpha", "no angle given");
+  if (out.empty()) throw InputError(flag, "no value given");
   return out;
 }
 

@@ -89,7 +89,7 @@ struct InfoFlags {
 
 int CommandRomInfo(const InfoFlags& f) {
   const aero::RomFile rom = aero::ReadRom(f.model);
-  const std::vector<double> ks = ParseAlphaList(f.ks);
+  const std::vector<double> ks = ParseNumberList(f.ks, "--k", "a reduced frequency", 1e3);
   for (double k : ks)
     if (!(k > 0.0)) throw InputError("--k", fmt::format("{} is not a positive reduced frequency", k));
   if (f.json)

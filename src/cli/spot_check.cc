@@ -28,7 +28,7 @@ std::vector<std::string> Words(const std::string& text) {
 int CommandSpotCheck(const SpotFlags& f) {
   spot::SpotCheckOptions o = f.options;
   o.points = Words(f.points);
-  if (!f.at.empty()) o.at = ParseAlphaList(f.at);
+  if (!f.at.empty()) o.at = ParseNumberList(f.at, "--at", "a velocity in m/s", 1e4);
   o.out = f.out;
   o.Validate();
   const spot::BranchRun branch = spot::LoadBranch(f.branch);

@@ -65,6 +65,13 @@ TEST_F(SpotCheckCli, BadInputIsOneLineAndExit2) {
   ExpectRejected(Run({"spot-check", branch.string(), "--at", "18", "--at-amplitude", "0.08", "--model", "theodorsen",
                       "--out", (tmp_ / "d").string()}),
                  {"is unstable: marching cannot confirm an unstable cycle", "--points fold"}, tmp_ / "d");
+  // lco branch --spot-check: a misspelt point, or a bad --spot-at, before the branch is computed.
+  ExpectRejected(Run({"branch", "models/nata.toml", "--aero", "theodorsen", "--from", "10", "--to", "24",
+                      "--spot-check", "fold,maximum", "--out", (tmp_ / "e").string()}),
+                 {"--spot-check", "\"maximum\""}, tmp_ / "e");
+  ExpectRejected(Run({"branch", "models/nata.toml", "--aero", "theodorsen", "--from", "10", "--to", "24",
+                      "--spot-at", "18,x", "--out", (tmp_ / "f").string()}),
+                 {"--spot-at"}, tmp_ / "f");
 }
 
 }  // namespace

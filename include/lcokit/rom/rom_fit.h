@@ -8,10 +8,12 @@
 //     lag states of the whole records (the simulation error, not a one-step-ahead error). Pole
 //     sets are searched on a logarithmic grid (every combination up to order 3, greedily above)
 //     and the best refined off the grid over the log-poles alone (NLopt BOBYQA, derivative-free:
-//     at most 4 + 1 parameters, each evaluation one least-squares solve).
+//     at most 4 + 2 parameters with the separation lags, each evaluation one least-squares solve;
+//     the nonlinear start takes each lag as the best of a grid for its own output).
 //  3. Ceres (Levenberg-Marquardt, automatic derivatives through the whole simulated records)
 //     minimises the output error of every record jointly over the log-poles, C and D (and, for
-//     the nonlinear structure, log lambda_phi and the chosen polynomial terms), started from 2.
+//     the nonlinear structure, the log separation lags of CL and CM (of the outputs with terms)
+//     and the chosen polynomial terms), started from 2. The lags are bounded to [1e-3, 20].
 //     CL and CM residuals are scaled by the training data's RMS so both outputs count.
 //  4. Candidates are compared after at most 60 iterations, the chosen one is solved to the end.
 //     Order (1..max_order, or the one asked) and the nonlinear terms (each subset of {phi^3,
