@@ -561,10 +561,26 @@ std::string FileHash(const fs::path& file) {
   return fmt::format("{:016x}", checkpoint::Checksum(s.str()));
 }
 
+// The band of reduced frequencies a record's design excited, if its manifest says.
+bool BandOf(const DatasetManifest& m, double* k_lo, double* k_hi) {
+  const nlohmann::json& s = m.signal;
+  if (!s.is_object() || !s.contains("band") || !s["band"].is_object()) return false;
+  *k_lo = s["band"].value("k_min", 0.0);
+  *k_hi = s["band"].value("k_max", 0.0);
+  return true;
+}
+
 aero::RomEnvelope EnvelopeOf(const std::vector<Dataset>& sets) {
   aero::RomEnvelope e;
   e.k_min = std::numeric_limits<double>::infinity();
   e.velocity_min = e.reynolds_min = std::numeric_limits<double>::infinity();
+  // A record without a designed band (an imported one, a coupled run) widens the band only when
+  // no record has one (then to its Nyquist frequency): a free LCO excites one k, not all to Nyquist.
+  bool any_band = false;
+  for (const Dataset& d : sets) {
+    double lo, hi;
+    any_band = any_band || BandOf(d.manifest, &lo, &hi);
+  }
   for (const Dataset& d : sets) {
     const DatasetManifest& m = d.manifest;
     for (std::size_t k = 0; k < d.record.size(); ++k) {
@@ -572,13 +588,10 @@ aero::RomEnvelope EnvelopeOf(const std::vector<Dataset>& sets) {
       e.max_plunge = std::max(e.max_plunge, std::abs(d.record.h[k]) / m.semichord);
     }
     double k_lo = 0.0, k_hi = M_PI / (m.velocity * m.time_step / m.semichord);  // Nyquist
-    const nlohmann::json& s = m.signal;
-    if (s.is_object() && s.contains("band") && s["band"].is_object()) {
-      k_lo = s["band"].value("k_min", k_lo);
-      k_hi = s["band"].value("k_max", k_hi);
+    if (BandOf(m, &k_lo, &k_hi) || !any_band) {
+      e.k_min = std::min(e.k_min, k_lo);
+      e.k_max = std::max(e.k_max, k_hi);
     }
-    e.k_min = std::min(e.k_min, k_lo);
-    e.k_max = std::max(e.k_max, k_hi);
     e.velocity_min = std::min(e.velocity_min, m.velocity);
     e.velocity_max = std::max(e.velocity_max, m.velocity);
     e.reynolds_min = std::min(e.reynolds_min, m.reynolds);

@@ -248,6 +248,21 @@ TEST(RomFit, AutomaticOrderIsStableAndChosenOnHeldOutRecords) {
   for (const RecordError& e : s.records) EXPECT_LT(e.nrmse_cl, 1e-4) << e.name;
 }
 
+TEST(RomFit, ARecordWithoutADesignedBandDoesNotWidenTheEnvelopesBand) {
+  const Dataset forced = JonesWagnerRecord(18.0, 0.2, 0.03, SignalType::kMultisine);
+  ASSERT_TRUE(forced.manifest.signal.contains("band"));
+  const double k_max = forced.manifest.signal["band"]["k_max"].get<double>();
+  Dataset free = forced;  // As a coupled run's record: no designed band.
+  free.manifest.signal = {{"type", "coupled run"}};
+  RomFitOptions o;
+  o.order = 2;
+  EXPECT_EQ(FitRom({forced, free}, {}, o).rom.envelope.k_max, k_max);
+  // Alone, it claims its Nyquist frequency: nothing better is known.
+  const Dataset& m = free;
+  const double nyquist = M_PI / (m.manifest.velocity * m.manifest.time_step / m.manifest.semichord);
+  EXPECT_NEAR(FitRom({free}, {}, o).rom.envelope.k_max, nyquist, 1e-12 * nyquist);
+}
+
 TEST(RomFit, AnImportedRecordFitsThroughTheSamePath) {
   // The Jones-Wagner record written as another solver's CSV (degrees, millimetres, its own
   // column names, no rates) and imported.
