@@ -7,9 +7,9 @@
 # Usage: studies/nata-rans/run.sh [--jobs N] [--t-end S] [NAME ...]
 #   NAME: u12 u14 u16 u18 u20 qs18 theo18 linear18 coulomb18 none18 euler18 (the paper's
 #   release), big12 big14 big16 big17 big18 big20 big22 big26 bigqs18 bigeuler18 (released at
-#   0.2 rad), near16.25 near16.5 (released at 0.2 rad too), half18 (big18 at half the step),
-#   coarse18 fine18 (big18 on a coarser and a finer grid)
-#   (default: all but big22 big26 near* half18 coarse18 fine18)
+#   0.2 rad), near16.25 near16.5 (released at 0.2 rad too), half18 half26 (big18, big26 at half the step),
+#   coarse18 fine18 coarse26 fine26 (big18, big26 on a coarser and a finer grid)
+#   (default: all but big22 big26 near* half* coarse* fine*)
 # Each run writes studies/nata-rans/out/NAME/ (history.csv, coupling.csv, summary.json, plots) and
 # is skipped if its summary exists; a run killed half way resumes from its checkpoint.
 # Then studies/nata-rans/tables.py prints the tables of RESULTS.md.
@@ -51,12 +51,12 @@ args_of() {
     # decays at both with RANS as with the ROM, which does so up to 17 m/s: inside the basin of
     # the equilibrium, it tells nothing of the fold.)
     near16.25|near16.5) echo "--velocity ${1#near} --model sa --h0 0 --alpha0 0.2" ;;
-    # The RANS-coupled runs' own time-step error (issue "identified ROM"): big18 at half the step.
-    half18) echo "--velocity 18 --model sa --h0 0 --alpha0 0.2 --set coupling.steps_per_cycle=200" ;;
-    # Their grid error (issue "identified ROM"): big18 on a grid 0.7 and 1.4 times the seed's
+    # The RANS-coupled runs' own time-step error (issue "identified ROM"): big18, big26 at half the step.
+    half18|half26) echo "--velocity ${1#half} --model sa --h0 0 --alpha0 0.2 --set coupling.steps_per_cycle=200" ;;
+    # Their grid error (issue "identified ROM"): big18, big26 on a grid 0.7 and 1.4 times the seed's
     # 300 x 40 (200 cells on the airfoil) in each direction.
-    coarse18) echo "--velocity 18 --model sa --h0 0 --alpha0 0.2 --set cfd.ni=210 --set cfd.nj=28 --set cfd.airfoil_cells=140" ;;
-    fine18) echo "--velocity 18 --model sa --h0 0 --alpha0 0.2 --set cfd.ni=420 --set cfd.nj=56 --set cfd.airfoil_cells=280" ;;
+    coarse18|coarse26) echo "--velocity ${1#coarse} --model sa --h0 0 --alpha0 0.2 --set cfd.ni=210 --set cfd.nj=28 --set cfd.airfoil_cells=140" ;;
+    fine18|fine26) echo "--velocity ${1#fine} --model sa --h0 0 --alpha0 0.2 --set cfd.ni=420 --set cfd.nj=56 --set cfd.airfoil_cells=280" ;;
     bigqs18) echo "--velocity 18 --model quasi-steady --h0 0 --alpha0 0.2" ;;
     bigeuler18) echo "--velocity 18 --model euler --h0 0 --alpha0 0.2" ;;
     *) echo "unknown run $1" >&2; exit 2 ;;
